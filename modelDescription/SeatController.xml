@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{78a59fd3-2c2e-2fa6-4774-91ab266e856c}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.1.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{e8cc6213-d859-26b4-4149-3ceef1c238a7}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.1.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeatController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -107,8 +107,8 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 11 -->
-    <ScalarVariable name="strategy" valueReference="0" description="Control strategy; every row of the comparison in one FMU" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Strategy" start="5"/>
+    <ScalarVariable name="strategy" valueReference="0" description="Control strategy; every row of the comparison in one FMU. Follows the preset unless set: paper = adrc_icsa_anfis (the paper's controller), tuned = the best measured (the start value)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Strategy" start="8"/>
     </ScalarVariable>
     <!-- 12 -->
     <ScalarVariable name="preset" valueReference="1" description="Values of every parameter not set explicitly: tuned (the default; the start values shown) or paper (the paper's reading, Table 4 reproducible)" causality="parameter" variability="fixed" initial="exact">
@@ -128,7 +128,7 @@
     </ScalarVariable>
     <!-- 16 -->
     <ScalarVariable name="omega_o" valueReference="11" description="Observer bandwidth; beta = (3 omega_o, 3 omega_o^2, omega_o^3) (Eq. 25)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="548.958592" unit="rad/s" min="1e-9"/>
+      <Real start="849.92869" unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 17 -->
     <ScalarVariable name="xi" valueReference="12" description="Damping ratio of the PD law; k_d = 2 xi omega_c unless k_d is set" causality="parameter" variability="fixed" initial="exact">
@@ -136,19 +136,19 @@
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="k_p" valueReference="13" description="PD gain on the seat displacement about the reference (Eq. 22); follows omega_c^2 when omega_c or xi is set and k_p is not" causality="parameter" variability="fixed" initial="exact">
-      <Real start="313.057073" unit="1/s2" min="0"/>
+      <Real start="11917.812893" unit="1/s2" min="0"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="k_d" valueReference="14" description="PD gain on the seat velocity (Eq. 22); k_d/|b0| is the sky-damping in N.s/m; follows 2 xi omega_c when omega_c or xi is set and k_d is not" causality="parameter" variability="fixed" initial="exact">
-      <Real start="349.807126" unit="1/s" min="0"/>
+      <Real start="1001.736047" unit="1/s" min="0"/>
     </ScalarVariable>
     <!-- 20 -->
     <ScalarVariable name="disturbance_gain" valueReference="15" description="Share g of the estimated disturbance z_3 cancelled: u = (u_0 - g z_3)/b_0 (the paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.196372" unit="1" min="0"/>
+      <Real start="1.409727" unit="1" min="0"/>
     </ScalarVariable>
     <!-- 21 -->
     <ScalarVariable name="washout_cutoff" valueReference="16" description="Cut-off of the washout reference (reference = washout)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.621868" unit="rad/s" min="1e-9"/>
+      <Real start="18.65352" unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 22 -->
     <ScalarVariable name="b0" valueReference="17" description="Nominal input gain; follows -1/m_s unless set (Eqs. 17-18; negative: the force acts -F on the seat)" causality="parameter" variability="fixed" initial="exact">
@@ -156,7 +156,7 @@
     </ScalarVariable>
     <!-- 23 -->
     <ScalarVariable name="I_max" valueReference="18" description="Largest current the controller commands (the on current of the on-off laws)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="3" unit="A" min="1e-6"/>
+      <Real start="2.899658" unit="A" min="1e-6"/>
     </ScalarVariable>
     <!-- 24 -->
     <ScalarVariable name="m_s" valueReference="19" description="Seat mass used by the controller (b0 = -1/m_s unless b0 is set; the LQR plant)" causality="parameter" variability="fixed" initial="exact">
@@ -168,7 +168,7 @@
     </ScalarVariable>
     <!-- 26 -->
     <ScalarVariable name="sh_add_crossover" valueReference="21" description="Crossover alpha of the mixed skyhook-ADD law: skyhook where |d2z_s/dt2| &lt;= alpha |dz_s/dt|, ADD elsewhere" causality="parameter" variability="fixed" initial="exact">
-      <Real start="20" unit="rad/s" min="1e-9"/>
+      <Real start="58.876025" unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 27 -->
     <ScalarVariable name="lqr_m_b" valueReference="22" description="Clipped-optimal LQR plant: driver mass (Table 3)" causality="parameter" variability="fixed" initial="exact">

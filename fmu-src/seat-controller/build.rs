@@ -5,6 +5,7 @@ use std::{env, fs, path::Path};
 
 /// Parameter name (as in the FMU) → how its value is assigned to `p`.
 const FIELDS: &[(&str, &str)] = &[
+    ("strategy", "p.strategy = choose({v});"),
     ("omega_c", "p.omega_c = {v};"),
     ("omega_o", "p.omega_o = {v};"),
     ("xi", "p.xi = {v};"),

@@ -135,9 +135,9 @@ fmi2_slave::variable_table! {
         .output(SEAT_SIGNALS)
         .unit("N"),
     STRATEGY: i32 = enumeration("strategy", &STRATEGY_TYPE)
-        .describe("Control strategy; every row of the comparison in one FMU")
+        .describe("Control strategy; every row of the comparison in one FMU. Follows the preset unless set: paper = adrc_icsa_anfis (the paper's controller), tuned = the best measured (the start value)")
         .fixed_parameter()
-        .start_integer(Strategy::AdrcIcsaAnfis as i32),
+        .start_integer(tuned_or("strategy", Strategy::AdrcIcsaAnfis as i32 as f64) as i32),
     PRESET: i32 = enumeration("preset", &PRESET_TYPE)
         .describe("Values of every parameter not set explicitly: tuned (the default; the start values shown) or paper (the paper's reading, Table 4 reproducible)")
         .fixed_parameter()
@@ -303,12 +303,14 @@ fn named(e: &ParamError) -> String {
 }
 
 /// The controller's parameters: the preset's values, with every parameter the importer set
-/// in their place. `k_p`/`k_d` that are not set follow `omega_c`/`xi` when one of those is;
+/// in their place (the strategy, too, is the preset's unless set). `k_p`/`k_d` that are not set follow `omega_c`/`xi` when one of those is;
 /// `b0` that is not set follows `m_s`.
 fn params(v: &Values) -> Result<ControllerParams, String> {
     let preset = Preset::from_code(vr::PRESET.get(v)).map_err(|e| named(&e))?;
     let mut p = ControllerParams::preset(preset);
-    p.strategy = Strategy::from_code(vr::STRATEGY.get(v)).map_err(|e| named(&e))?;
+    if vr::STRATEGY.is_set(v) {
+        p.strategy = Strategy::from_code(vr::STRATEGY.get(v)).map_err(|e| named(&e))?;
+    }
     for b in &REAL_PARAMS {
         if v.is_set(BaseType::Real, b.vr) {
             (b.set)(&mut p, v.real[b.vr]);

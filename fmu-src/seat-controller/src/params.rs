@@ -258,7 +258,7 @@ pub const fn tuned_or(name: &str, otherwise: f64) -> f64 {
 }
 
 impl ControllerParams {
-    /// The values of a preset for every parameter (strategy 5, ICSA-ANFIS-ADRC).
+    /// The values of a preset for every parameter (`paper`: strategy 5, ICSA-ANFIS-ADRC).
     ///
     /// `Paper`: `ω_c = 50 rad/s`, `ω_o = 4ω_c`, `ξ = 1`, `k_p = ω_c²`, `k_d = 2ξω_c`, `r = 0`,
     /// full disturbance cancellation, the inverse asked for every demand, `b_0 = −1/m_s`,

@@ -512,13 +512,13 @@ fn saturation_aware_demands_at_a_bound_command_that_bounds_current() {
             let (x, v) = (m.stroke, m.stroke_velocity);
             let (f_off, f_on) = (
                 c.model.quasi_static_force(x, v, 0.0),
-                c.model.quasi_static_force(x, v, 3.0),
+                c.model.quasi_static_force(x, v, c.params.i_max),
             );
             if out.force_command != out.force_demand && f_off != f_on {
                 // Clipped: the demand sits on a bound, and the current is that bound's.
                 let near = |f: f64| (out.force_demand - f).abs() <= 1e-9 * (1.0 + f.abs());
                 if near(f_on) {
-                    assert_eq!(out.current, 3.0, "{strategy:?} step {k}");
+                    assert_eq!(out.current, c.params.i_max, "{strategy:?} step {k}");
                     at_max += 1;
                 } else {
                     assert!(near(f_off), "{} vs {f_off}", out.force_demand);
@@ -624,7 +624,7 @@ fn anchor_laws_switch_on_the_estimates() {
                 seat_acceleration: m.seat_acceleration,
                 stroke_velocity: m.stroke_velocity,
             };
-            let want = if law.on(&motion) { 3.0 } else { 0.0 };
+            let want = if law.on(&motion) { c.params.i_max } else { 0.0 };
             assert_eq!(out.current, want, "{name} step {k}");
             on += usize::from(want > 0.0);
             t += h;
@@ -663,7 +663,11 @@ fn clipped_lqr_switches_toward_the_optimal_force() {
             .model
             .quasi_static_force(m.stroke, m.stroke_velocity, i_prev);
         let want = crate::laws::clipped_optimal(desired, present);
-        assert_eq!(out.current, if want { 3.0 } else { 0.0 }, "step {k}");
+        assert_eq!(
+            out.current,
+            if want { c.params.i_max } else { 0.0 },
+            "step {k}"
+        );
         on += usize::from(want);
         t += h;
     }
