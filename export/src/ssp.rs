@@ -57,7 +57,7 @@ const EXTRA_OUTPUTS: &[(&str, &str)] = &[
 ];
 
 /// The nominal scenario: ISO 8608 class D at 1 m/s, road seed 0 (the plant's built-in road), 60 s,
-/// ADRC with the ICSA-ANFIS inverse (the controller's default strategy 5), the damper of Table 1.
+/// ADRC with the ICSA-ANFIS inverse (strategy 5, the paper's controller), the damper of Table 1.
 /// The road runs 1 s longer than the experiment for masters whose summed time overshoots the stop
 /// time by a step (fmpy's `simulate_ssp`); at 1 m/s its first 60 s are those of a 60 s road.
 pub const NOMINAL: &[(&str, &str, Value)] = &[
