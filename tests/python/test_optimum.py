@@ -115,3 +115,52 @@ def test_cli_writes_the_schedule_and_the_metrics(
     for name, metrics in summary["controllers"].items():
         assert opt <= metrics["rms_driver_acc"], name
         assert summary["gap_share"][name] <= 1.0
+
+
+def test_matrix_marks_a_failed_run_completes_the_others_and_the_report_says_so(
+    tmp_path, dist_dir, controller_fmu_path
+):
+    """Two runs on the 1 m/s shock road, one with an impossible road seed: that run is
+    failed with its reason, the other completes, the command exits non-zero, and the
+    report's optimum section shows the completed run's gap shares and the failure."""
+    from mrseat.optimum import matrix
+    from mrseat.report.document import Doc
+    from mrseat.report.inputs import Inputs
+    from mrseat.report.optimum import optimum_section
+
+    out = tmp_path / "optimum"
+    args = ["--dist", str(dist_dir), "--out", str(out), "--quick"]
+    args += ["--roads", "v1_shock", "--seeds", "0", "-1", "--jobs", "2"]
+    assert matrix.main(args) == 1
+    index = json.loads((out / "optimum.json").read_text())
+    by_seed = {r["seed"]: r for r in index["runs"]}
+    assert by_seed[0]["status"] == "ok", by_seed[0]
+    assert by_seed[-1]["status"] == "failed"
+    assert "seed must be an integer >= 0" in by_seed[-1]["error"]
+    summary = json.loads((out / by_seed[0]["summary"]).read_text())
+    assert summary["road"]["shock"] is True
+    doc = Doc("t")
+    optimum_section(doc, Inputs(tmp_path, tmp_path, tmp_path, tmp_path, optimum=out))
+    text = doc.markdown()
+    assert "| v1_shock | 1 |" in text and "| sh_add |" in text
+    assert any("v1_shock seed -1 failed" in m for m in doc.missing)
+
+
+def test_shock_road_is_the_scenarios_bump(tmp_path, dist_dir, controller_fmu_path):
+    """``--shock`` puts the shock scenarios' bump (centred in the kept span) on the road the
+    optimum and its baselines see."""
+    road = scenarios.Scenario(
+        name="r",
+        speed=1.0,
+        seed=0,
+        shock=True,
+        duration=2.0,
+        drop_first=0.5,
+        road_rate=1.0 / ROAD_STEP,
+        current=0.0,
+    ).samples()
+    plain = roads.road_profile("D", 1.0, 2.0, 1.0 / ROAD_STEP, 0)
+    bump = road.z0 - plain.z0
+    assert bump.max() == pytest.approx(roads.BUMP_HEIGHT, rel=1e-3)
+    centre = road.t[np.argmax(bump)]
+    assert centre == pytest.approx(0.5 + 0.5 * (2.0 - 0.5), abs=2e-3)

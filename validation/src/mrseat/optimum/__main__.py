@@ -1,5 +1,6 @@
-"""``python -m mrseat.optimum --speed 1 --seed 0 --duration 20 --out DIR``: the semi-active
-optimum on one ISO 8608 road, replayed through `MRDamper.fmu`, beside the best constant current
+"""``python -m mrseat.optimum --speed 1 --seed 0 --duration 20 [--shock] --out DIR``: the
+semi-active optimum on one ISO 8608 road (with ``--shock``, the scenarios' bump centred in the
+kept span), replayed through `MRDamper.fmu`, beside the best constant current
 and skyhook on the same road and span.
 
 Writes ``DIR/currents.csv`` (the optimal current per hold interval) and ``DIR/summary.json``
@@ -22,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import bouc_wen_ref, catalogue, cosim, interface, metrics, roads
+from mrseat import bouc_wen_ref, catalogue, cosim, metrics, scenarios
 from mrseat.seat_model import SeatParams
 
 from . import baselines, smoothing
@@ -43,6 +44,9 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser.add_argument("--duration", type=float, required=True, help="s")
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--road-class", default="D")
+    parser.add_argument(
+        "--shock", action="store_true", help="add the bump of the shock scenarios"
+    )
     parser.add_argument("--drop", type=float, default=4.0, help="s dropped (metrics)")
     parser.add_argument("--objective", choices=("rms", "wk"), default="rms")
     parser.add_argument("--window", type=float, default=5.0, help="s optimised")
@@ -70,10 +74,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     start = time.perf_counter()
     key = "wk_rms_driver" if args.objective == "wk" else "rms_driver_acc"
-    profile = roads.road_profile(
-        args.road_class, args.speed, args.duration, 1.0 / ROAD_STEP, args.seed
-    )
-    road = interface.RoadSamples(profile.t, profile.z0)
+    road = scenarios.Scenario(
+        name="optimum",
+        speed=args.speed,
+        seed=args.seed,
+        road_class=args.road_class,
+        shock=args.shock,
+        duration=args.duration,
+        drop_first=args.drop,
+        road_rate=1.0 / ROAD_STEP,
+        current=0.0,  # a scenario needs a control; its road does not depend on it
+    ).samples()
     n = round(args.duration / ROAD_STEP)
     road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
     damper = bouc_wen_ref.DamperParams()
@@ -135,6 +146,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "class": args.road_class,
             "speed": args.speed,
             "seed": args.seed,
+            "shock": args.shock,
             "duration": args.duration,
             "drop_first": args.drop,
         },

@@ -12,6 +12,7 @@ from .document import Doc
 from .honesty import honesty_section
 from .inputs import Inputs
 from .names import FIGURES_DIR, REPORT_HTML, REPORT_MD
+from .optimum import optimum_section
 from .paper_figures import figures_section
 from .robustness import robustness_section
 from .runs import runs_section
@@ -23,6 +24,7 @@ SECTIONS = (
     table4_section,
     table2_section,
     honesty_section,
+    optimum_section,
     robustness_section,
     damper_section,
     figures_section,
@@ -60,10 +62,12 @@ def write_report(
     robustness: str | Path | None = None,
     noisy_models: Sequence[str | Path] = (),
     ssp: str | Path = "validation/out/ssp",
+    optimum: str | Path | None = None,
 ) -> tuple[Path, Path]:
     """Build the report and write ``report.md`` and ``report.html`` (and the figures)
     into ``out``; returns the two paths. ``robustness``: the robustness sweep's output;
-    ``ssp``: `python -m mrseat.ssp_engines`' output."""
+    ``ssp``: `python -m mrseat.ssp_engines`' output; ``optimum``: `python -m
+    mrseat.optimum.matrix`' output."""
     inp = Inputs(
         Path(models),
         Path(damper),
@@ -72,6 +76,7 @@ def write_report(
         None if robustness is None else Path(robustness),
         tuple(Path(d) for d in noisy_models),
         Path(ssp),
+        None if optimum is None else Path(optimum),
     )
     inp.out.mkdir(parents=True, exist_ok=True)
     doc = build(inp)
@@ -110,6 +115,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         default="validation/out/ssp",
         help="python -m mrseat.ssp_engines output",
     )
+    parser.add_argument(
+        "--optimum",
+        metavar="DIR",
+        help="semi-active optimum output (`python -m mrseat.optimum.matrix`)",
+    )
     args = parser.parse_args(argv)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
@@ -123,6 +133,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             args.robustness,
             args.noisy_models,
             args.ssp,
+            args.optimum,
         )
     except OSError as e:
         print(f"error: cannot write the report into {out}: {e}", file=sys.stderr)

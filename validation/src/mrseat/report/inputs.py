@@ -22,6 +22,7 @@ class Inputs:
     robustness_dir: Path | None = None  # the robustness sweep (`--robustness`), if run
     noisy_models: tuple[Path, ...] = ()  # `export train --force-noise` outputs
     ssp: Path = Path("validation/out/ssp")
+    optimum: Path | None = None  # `python -m mrseat.optimum.matrix` output, if run
     _cache: dict = field(default_factory=dict)
 
     def _load(self, key: str, fn: Callable[[], object]) -> object:
