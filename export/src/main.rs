@@ -76,6 +76,10 @@ struct TrainArgs {
     /// the scores are taken on the noise-free records.
     #[arg(long, default_value_t = 0.0)]
     force_noise: f64,
+    /// Train only run K (0-based) of the `--runs`: one task of a protocol distributed over a
+    /// cluster (`python -m mrseat.table2_cluster`); `export combine` merges the folders.
+    #[arg(long, value_name = "K")]
+    only_run: Option<usize>,
     /// Output folder of models, histories and summaries.
     #[arg(long, default_value = "models")]
     out: PathBuf,
@@ -97,6 +101,18 @@ enum Command {
         /// Only print the time estimate.
         #[arg(long)]
         estimate_only: bool,
+    },
+    /// Merge run folders of one protocol trained apart (`train --only-run K`) into one, as if
+    /// trained at once: the kept models, every run, Table 2.
+    Combine {
+        /// The run folders.
+        #[arg(required = true)]
+        runs: Vec<PathBuf>,
+        #[arg(long, default_value = "models")]
+        out: PathBuf,
+        /// Wall time of the whole protocol (s), recorded as its time in table2.json.
+        #[arg(long)]
+        wall_seconds: f64,
     },
     /// The inverse models and baselines of `--models` on a closed-loop run table of strategy
     /// adrc_exact (its currents are the exact inverse of the demanded forces); writes
@@ -126,8 +142,18 @@ fn plan(trainers: Vec<Trainer>, a: &TrainArgs) -> Result<Plan> {
             a.force_noise
         );
     }
+    if let Some(k) = a.only_run
+        && k >= a.runs
+    {
+        bail!(
+            "--only-run {k}: the runs are 0..{} (--runs {})",
+            a.runs,
+            a.runs
+        );
+    }
     Ok(Plan {
         trainers,
+        only_run: a.only_run,
         runs: a.runs,
         seed: a.seed,
         data_seed: a.data_seed,
@@ -143,7 +169,11 @@ fn plan(trainers: Vec<Trainer>, a: &TrainArgs) -> Result<Plan> {
 fn run_plan(p: &Plan, out: PathBuf) -> Result<()> {
     let out = absolute(out);
     let summaries = train::execute(p, &out)?;
-    let md = train::table2_markdown(&summaries);
+    write_markdown(&summaries, &out)
+}
+
+fn write_markdown(summaries: &[damper_inverse::Summary], out: &std::path::Path) -> Result<()> {
+    let md = train::table2_markdown(summaries);
     std::fs::write(out.join("table2.md"), &md)?;
     println!("{md}");
     println!("wrote {}", out.display());
@@ -239,6 +269,18 @@ fn main() -> Result<()> {
             &models,
             i_max.unwrap_or(mr_damper::DamperParams::PAPER.i_max),
         ),
+        Some(Command::Combine {
+            runs,
+            out,
+            wall_seconds,
+        }) => {
+            if !(wall_seconds.is_finite() && wall_seconds >= 0.0) {
+                bail!("--wall-seconds must be a time >= 0 s, got {wall_seconds}");
+            }
+            let out = absolute(out);
+            let summaries = train::combine(&runs, &out, wall_seconds)?;
+            write_markdown(&summaries, &out)
+        }
         Some(Command::Train { trainer, args }) => {
             let trainers = match trainer {
                 Which::Hybrid => vec![Trainer::Hybrid],

@@ -16,7 +16,7 @@ use damper_inverse::{
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use mr_damper::DamperParams;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The file stem of each trainer's model (a stable name, docs/design.md: `resources/<stem>.json` in
 /// the controller FMU).
@@ -31,10 +31,13 @@ pub fn stem(t: Trainer) -> &'static str {
 pub const TRAINERS: [Trainer; 3] = [Trainer::Hybrid, Trainer::Csa, Trainer::Icsa];
 
 /// What one training session does.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     pub trainers: Vec<Trainer>,
     pub runs: usize,
+    /// Run only this one of the `runs` (a task of a distributed protocol, `combine`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub only_run: Option<usize>,
     pub seed: u64,
     pub data_seed: u64,
     pub budget: Budget,
@@ -57,7 +60,13 @@ impl Plan {
             },
             early_stop: true,
             force_noise: 0.0,
+            only_run: None,
         }
+    }
+
+    /// The runs this session trains.
+    fn run_indices(&self) -> std::ops::Range<usize> {
+        self.only_run.map_or(0..self.runs, |k| k..k + 1)
     }
 }
 
@@ -158,12 +167,9 @@ fn write(path: PathBuf, text: &str) -> Result<()> {
     std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
 }
 
-/// Run `plan`, write models, histories, predictions and the Table 2 summary into `out`.
-pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let start = Instant::now();
+/// The training records of `plan` (with its noise on the force), and the data configuration.
+fn records(plan: &Plan) -> Result<(DataConfig, Prepared)> {
     let data = DataConfig::paper(plan.data_seed);
-    let params = DamperParams::PAPER;
     eprintln!(
         "training data: {} s at {} Hz, seeds {}, {}, {} (forward damper model)",
         data.duration,
@@ -172,39 +178,55 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
         data.seed + 1,
         data.seed + 2
     );
-    let prepared = prepare_noisy(&data, &params, plan.force_noise)?;
+    let prepared = prepare_noisy(&data, &DamperParams::PAPER, plan.force_noise)?;
     if plan.force_noise > 0.0 {
         eprintln!(
             "training force with Gaussian noise of {} % of its rms (scores on the noise-free records)",
             100.0 * plan.force_noise
         );
     }
-    let baselines: Vec<BaselineRow> = baseline_scores(&prepared)?
-        .into_iter()
-        .map(|(model, scores)| {
-            eprintln!(
-                "baseline {}: current rmse train {:.5} A, validation 2/3 {:.5} / {:.5} A",
-                model.name(),
-                scores.current_train,
-                scores.current_validation2,
-                scores.current_validation3
-            );
-            BaselineRow {
-                name: model.name(),
-                model,
-                scores,
-            }
-        })
-        .collect();
-    let mono = prepared.main.monotonicity(&params, 30);
-    eprintln!(
-        "force strictly monotonic in current on [0, {} A] at {} of {} samples ({:.1} %); largest reversal {:.2} N",
-        params.i_max,
-        mono.monotonic,
-        mono.samples,
-        100.0 * mono.monotonic as f64 / mono.samples as f64,
-        mono.largest_reversal
-    );
+    Ok((data, prepared))
+}
+
+/// Index of the run kept: the lowest training RMSE, the first of equals (in run order).
+fn best_index(train_rmse: impl IntoIterator<Item = f64>) -> usize {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, v) in train_rmse.into_iter().enumerate() {
+        if best.is_none_or(|(_, b)| v < b) {
+            best = Some((i, v));
+        }
+    }
+    best.expect("at least one run").0
+}
+
+/// The files `export train` writes per trainer beside `<stem>_runs.{csv,json}`: the kept run's
+/// model, its stamp, convergence history and predictions.
+fn kept_files(trainer: Trainer) -> [String; 4] {
+    let s = stem(trainer);
+    [
+        format!("{s}.json"),
+        format!("{s}.stamp.json"),
+        format!("{s}_history.csv"),
+        format!("{s}_predictions.csv"),
+    ]
+}
+
+fn write_runs(out: &Path, trainer: Trainer, runs: &[Run]) -> Result<()> {
+    write(
+        out.join(format!("{}_runs.csv", stem(trainer))),
+        &runs_csv(runs),
+    )?;
+    write(
+        out.join(format!("{}_runs.json", stem(trainer))),
+        &serde_json::to_string_pretty(runs)?,
+    )
+}
+
+/// Run `plan`, write models, histories, predictions and the Table 2 summary into `out`.
+pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let start = Instant::now();
+    let (data, prepared) = records(plan)?;
     let mut summaries = Vec::new();
     for &trainer in &plan.trainers {
         // The crow searches parallelise over the crows; the hybrid rule is sequential, so its
@@ -238,34 +260,25 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
             Ok((trained, record))
         };
         let results: Vec<(anfis::Trained, Run)> = if trainer == Trainer::Hybrid {
-            (0..plan.runs)
+            plan.run_indices()
                 .into_par_iter()
                 .map(one)
                 .collect::<Result<_>>()?
         } else {
-            (0..plan.runs).map(one).collect::<Result<_>>()?
+            plan.run_indices().map(one).collect::<Result<_>>()?
         };
-        let mut runs = Vec::new();
-        let mut best: Option<anfis::Trained> = None;
-        for (trained, record) in results {
-            if best
-                .as_ref()
-                .is_none_or(|b| trained.metadata.train_rmse < b.metadata.train_rmse)
-            {
-                best = Some(trained);
-            }
-            runs.push(record);
-        }
-        let mut best = best.expect("at least one run");
+        let (trained, runs): (Vec<_>, Vec<_>) = results.into_iter().unzip();
+        let keep = best_index(trained.iter().map(|t| t.metadata.train_rmse));
+        let mut best = trained.into_iter().nth(keep).expect("at least one run");
         let s = damper_inverse::score(&best.model, &prepared)?;
         for (n, v) in Scores::NAMES.iter().zip(s.values()) {
             best.metadata.metrics.insert(format!("rmse_{n}"), v);
         }
-        let model_path = out.join(format!("{}.json", stem(trainer)));
-        best.save(&model_path)
+        let [model, _, history, predictions] = kept_files(trainer).map(|f| out.join(f));
+        best.save(&model)
             .map_err(|e| anyhow::anyhow!("saving the {} model: {e}", stem(trainer)))?;
         crate::stamp::write(
-            &model_path,
+            &model,
             crate::stamp::current(
                 best.model.content_hash(),
                 data.clone(),
@@ -276,46 +289,203 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
                 plan.early_stop,
             ),
         )?;
-        write(
-            out.join(format!("{}_history.csv", stem(trainer))),
-            &history_csv(&best.history),
-        )?;
-        write(
-            out.join(format!("{}_runs.csv", stem(trainer))),
-            &runs_csv(&runs),
-        )?;
-        write(
-            out.join(format!("{}_predictions.csv", stem(trainer))),
-            &predictions_csv(&best.model, &prepared)?,
-        )?;
+        write(history, &history_csv(&best.history))?;
+        write(predictions, &predictions_csv(&best.model, &prepared)?)?;
+        write_runs(out, trainer, &runs)?;
         summaries.push(summarize(trainer, &runs));
     }
+    write_table(
+        plan,
+        data,
+        &prepared,
+        summaries.clone(),
+        start.elapsed().as_secs_f64(),
+        out,
+    )?;
+    Ok(summaries)
+}
+
+/// `table2.json`: the plan, the data, the baselines, the trainers' summaries.
+fn write_table(
+    plan: &Plan,
+    data: DataConfig,
+    prepared: &Prepared,
+    summaries: Vec<Summary>,
+    seconds: f64,
+    out: &Path,
+) -> Result<()> {
+    let baselines: Vec<BaselineRow> = baseline_scores(prepared)?
+        .into_iter()
+        .map(|(model, scores)| {
+            eprintln!(
+                "baseline {}: current rmse train {:.5} A, validation 2/3 {:.5} / {:.5} A",
+                model.name(),
+                scores.current_train,
+                scores.current_validation2,
+                scores.current_validation3
+            );
+            BaselineRow {
+                name: model.name(),
+                model,
+                scores,
+            }
+        })
+        .collect();
+    let params = DamperParams::PAPER;
+    let mono = prepared.main.monotonicity(&params, 30);
+    eprintln!(
+        "force strictly monotonic in current on [0, {} A] at {} of {} samples ({:.1} %); largest reversal {:.2} N",
+        params.i_max,
+        mono.monotonic,
+        mono.samples,
+        100.0 * mono.monotonic as f64 / mono.samples as f64,
+        mono.largest_reversal
+    );
+    let f = &prepared.main.f;
     let table = Table2 {
         plan,
         data,
         monotonicity: mono,
-        summaries: summaries.clone(),
+        summaries,
         baselines,
         force_range: [
-            prepared
-                .main
-                .f
-                .iter()
-                .copied()
-                .fold(f64::INFINITY, f64::min),
-            prepared
-                .main
-                .f
-                .iter()
-                .copied()
-                .fold(f64::NEG_INFINITY, f64::max),
+            f.iter().copied().fold(f64::INFINITY, f64::min),
+            f.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         ],
-        seconds: start.elapsed().as_secs_f64(),
+        seconds,
     };
     write(
         out.join("table2.json"),
         &serde_json::to_string_pretty(&table)?,
-    )?;
+    )
+}
+
+/// One run of a distributed protocol: the folder `export train --only-run K` wrote.
+struct Part {
+    dir: PathBuf,
+    plan: Plan,
+}
+
+impl Part {
+    fn read(dir: &Path) -> Result<Part> {
+        #[derive(Deserialize)]
+        struct Head {
+            plan: Plan,
+        }
+        let path = dir.join("table2.json");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        let head: Head =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        Ok(Part {
+            dir: dir.to_path_buf(),
+            plan: head.plan,
+        })
+    }
+
+    fn runs(&self, trainer: Trainer) -> Result<Vec<Run>> {
+        let path = self.dir.join(format!("{}_runs.json", stem(trainer)));
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+    }
+
+    /// The training RMSE the kept model's file records (what `execute` keeps by).
+    fn train_rmse(&self, trainer: Trainer) -> Result<f64> {
+        let path = self.dir.join(format!("{}.json", stem(trainer)));
+        let loaded = anfis::file::load(&path)
+            .map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+        loaded
+            .training
+            .map(|t| t.train_rmse)
+            .with_context(|| format!("{} has no training metadata", path.display()))
+    }
+}
+
+/// Merge the runs of one protocol trained apart (`export train --only-run K`, one folder each)
+/// into `out` as one `export train` of the whole protocol writes it: per trainer the kept run's
+/// files, every run in `<stem>_runs.{csv,json}`, and `table2.json` with `seconds` as its time.
+/// The folders must share one plan (but for the run) and hold each run at most once; runs
+/// missing from them are missing from the summaries (their count says so).
+pub fn combine(dirs: &[PathBuf], out: &Path, seconds: f64) -> Result<Vec<Summary>> {
+    anyhow::ensure!(!dirs.is_empty(), "combine: no run folders given");
+    let parts = dirs
+        .iter()
+        .map(|d| Part::read(d))
+        .collect::<Result<Vec<_>>>()?;
+    let whole = |p: &Plan| Plan {
+        trainers: Vec::new(),
+        only_run: None,
+        ..p.clone()
+    };
+    let reference = whole(&parts[0].plan);
+    for p in &parts {
+        anyhow::ensure!(
+            whole(&p.plan) == reference,
+            "combine: {} was trained with another plan than {}",
+            p.dir.display(),
+            parts[0].dir.display()
+        );
+        anyhow::ensure!(
+            p.plan.only_run.is_some(),
+            "combine: {} holds a whole protocol, not one run (--only-run)",
+            p.dir.display()
+        );
+    }
+    let mut trainers: Vec<Trainer> = Vec::new();
+    for t in parts.iter().flat_map(|p| p.plan.trainers.iter().copied()) {
+        if !trainers.contains(&t) {
+            trainers.push(t);
+        }
+    }
+    trainers.sort_by_key(|t| TRAINERS.iter().position(|x| x == t));
+    // Everything is checked before anything is written.
+    let mut merged = Vec::new();
+    for &trainer in &trainers {
+        let mut runs: Vec<(Run, &Part)> = Vec::new();
+        for p in parts.iter().filter(|p| p.plan.trainers.contains(&trainer)) {
+            runs.extend(p.runs(trainer)?.into_iter().map(|r| (r, p)));
+        }
+        anyhow::ensure!(
+            runs.iter().all(|(r, p)| Some(r.run) == p.plan.only_run),
+            "combine: a {} folder holds another run than its plan's",
+            stem(trainer)
+        );
+        runs.sort_by_key(|(r, _)| r.run);
+        if let Some(w) = runs.windows(2).find(|w| w[0].0.run == w[1].0.run) {
+            anyhow::bail!(
+                "combine: {} run {} is in both {} and {}",
+                stem(trainer),
+                w[0].0.run,
+                w[0].1.dir.display(),
+                w[1].1.dir.display()
+            );
+        }
+        let rmse = runs
+            .iter()
+            .map(|(_, p)| p.train_rmse(trainer))
+            .collect::<Result<Vec<f64>>>()?;
+        let kept = runs[best_index(rmse)].1;
+        let runs: Vec<Run> = runs.into_iter().map(|(r, _)| r).collect();
+        merged.push((trainer, runs, kept));
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let mut summaries = Vec::new();
+    for (trainer, runs, kept) in merged {
+        for f in kept_files(trainer) {
+            let (from, to) = (kept.dir.join(&f), out.join(&f));
+            std::fs::copy(&from, &to)
+                .with_context(|| format!("copying {} to {}", from.display(), to.display()))?;
+        }
+        write_runs(out, trainer, &runs)?;
+        summaries.push(summarize(trainer, &runs));
+    }
+    let plan = Plan {
+        trainers,
+        ..reference
+    };
+    let (data, prepared) = records(&plan)?;
+    write_table(&plan, data, &prepared, summaries.clone(), seconds, out)?;
     Ok(summaries)
 }
 
