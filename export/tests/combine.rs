@@ -20,13 +20,12 @@ const BUDGET: [&str; 8] = [
 ];
 
 fn export(args: &[&str], out: &Path) -> Output {
-    let output = Command::new(env!("CARGO_BIN_EXE_export"))
+    Command::new(env!("CARGO_BIN_EXE_export"))
         .args(args)
         .arg("--out")
         .arg(out)
         .output()
-        .unwrap();
-    output
+        .unwrap()
 }
 
 fn ok(o: &Output) {
