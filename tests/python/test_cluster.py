@@ -12,6 +12,7 @@ import time
 import mrseat
 import pytest
 from distributed import Client
+from mrseat import cluster as mrseat_cluster
 from mrseat import sweep
 from mrseat.scenarios import Scenario, write_scenarios
 
@@ -114,7 +115,7 @@ def test_sweep_through_a_scheduler_and_two_workers(
     assert code == 0, printed
     assert "3 ok, 0 failed, 0 skipped" in printed
     # The workers ran the copies shipped to them, not the client's files.
-    shipped = sorted(p.name for p in (run / "tmp").glob("mrseat-fmu-*/*.fmu"))
+    shipped = sorted(p.name for p in (run / "tmp").glob("mrseat-file-*/*.fmu"))
     assert shipped == ["MRDamper.fmu", "SeatController.fmu"]
 
 
@@ -124,7 +125,7 @@ def test_a_worker_at_another_version_stops_the_sweep(cluster, monkeypatch):
     monkeypatch.setattr(mrseat, "__version__", "0.0.0+client")
     with (
         Client(address, timeout=START_TIMEOUT) as client,
-        pytest.raises(sweep.VersionMismatchError) as e,
+        pytest.raises(mrseat_cluster.VersionMismatchError) as e,
     ):
-        sweep.check_workers(client)
+        mrseat_cluster.check_workers(client)
     assert "0.0.0+client" in str(e.value) and f"run {installed}" in str(e.value)

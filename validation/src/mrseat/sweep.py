@@ -9,9 +9,9 @@ the co-simulation stopped); the other runs complete. A scenario that needs
 By default the runs go to a `distributed.LocalCluster` with one single-threaded worker
 process per core (the loop is Python, so processes, not threads, run in parallel);
 ``--scheduler ADDRESS`` connects to a running cluster instead. No shared file system is
-assumed: the client reads the FMU files and sends their bytes to every worker (`FmuFile`),
+assumed: the client reads the FMU files and sends their bytes to every worker (`cluster.ShippedFile`),
 which writes them once into its own temporary directory. Every worker must have `mrseat`
-installed at the client's version (`check_workers`), else the sweep stops before any run.
+installed at the client's version (`cluster.check_workers`), else the sweep stops before any run.
 
 Outputs in ``--out``: ``metrics.csv`` (a row per scenario: status, scenario fields,
 metrics, error), ``summary.json`` (counts, the failed and skipped runs, the best passive
@@ -32,12 +32,10 @@ from __future__ import annotations
 import argparse
 import csv
 import fnmatch
-import hashlib
 import json
 import math
 import os
 import sys
-import tempfile
 import time
 import zipfile
 from collections.abc import Callable, Sequence
@@ -46,8 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-import mrseat
-from mrseat import catalogue, cosim, interface
+from mrseat import catalogue, cluster, cosim, interface
 from mrseat.scenarios import (
     Control,
     Road,
@@ -92,59 +89,6 @@ class RunRecord:
     @property
     def name(self) -> str:
         return self.scenario.name
-
-
-@dataclass(frozen=True)
-class FmuFile:
-    """An FMU's bytes as the client read them, shipped to the workers with each task."""
-
-    name: str
-    data: bytes
-
-    @classmethod
-    def read(cls, path: Path) -> FmuFile:
-        return cls(path.name, path.read_bytes())
-
-    def local_path(self) -> Path:
-        """The FMU as a file of this process: written once per content into the temporary
-        directory, then reused."""
-        digest = hashlib.sha256(self.data).hexdigest()[:16]
-        path = Path(tempfile.gettempdir(), f"mrseat-fmu-{digest}", self.name)
-        if not path.is_file():
-            path.parent.mkdir(exist_ok=True)
-            partial = path.with_suffix(f".{os.getpid()}.part")
-            partial.write_bytes(self.data)
-            partial.replace(path)
-        return path
-
-
-class VersionMismatchError(RuntimeError):
-    """A worker without `mrseat` or with another version than the client's."""
-
-
-def _worker_version() -> str | None:
-    try:
-        import mrseat as worker_mrseat
-    except ImportError:
-        return None
-    return worker_mrseat.__version__
-
-
-def check_workers(client) -> int:
-    """Raise `VersionMismatchError` unless every worker imports `mrseat` at the client's
-    version; the number of workers otherwise."""
-    versions = client.run(_worker_version)
-    wrong = {w: v for w, v in versions.items() if v != mrseat.__version__}
-    if wrong:
-        raise VersionMismatchError(
-            f"the client runs mrseat {mrseat.__version__}, but worker(s) "
-            + ", ".join(
-                f"{w} {'lack mrseat' if v is None else f'run {v}'}"
-                for w, v in sorted(wrong.items())
-            )
-            + " (install it there with `pip install ./validation`)"
-        )
-    return len(versions)
 
 
 def simulate_scenario(
@@ -199,17 +143,17 @@ def simulate_scenario(
 
 def run_scenario(
     scenario: Scenario,
-    damper_fmu: str | Path | FmuFile,
-    controller_fmu: str | Path | FmuFile | None,
+    damper_fmu: str | Path | cluster.ShippedFile,
+    controller_fmu: str | Path | cluster.ShippedFile | None,
     keep_series: bool = False,
 ) -> RunRecord:
     """Run one scenario and evaluate it; never raises: an error becomes a ``failed``
     record, a strategy scenario without a controller FMU a ``skipped`` one. The FMUs are
-    paths or `FmuFile`s (a worker's copy)."""
+    paths or `cluster.ShippedFile`s (a worker's copy)."""
     where = f"scenario {scenario.name!r}"
-    if isinstance(damper_fmu, FmuFile):
+    if isinstance(damper_fmu, cluster.ShippedFile):
         damper_fmu = damper_fmu.local_path()
-    if isinstance(controller_fmu, FmuFile):
+    if isinstance(controller_fmu, cluster.ShippedFile):
         controller_fmu = controller_fmu.local_path()
     if scenario.uses_controller and (
         controller_fmu is None or not Path(controller_fmu).is_file()
@@ -271,21 +215,6 @@ def _model_description(fmu: Path) -> bytes:
         return z.read("modelDescription.xml")
 
 
-def _client(scheduler: str | None, workers: int | None):
-    """A `distributed.Client` (and the `LocalCluster` it owns, or None)."""
-    from distributed import Client, LocalCluster
-
-    if scheduler is not None:
-        return Client(scheduler), None
-    cluster = LocalCluster(
-        n_workers=workers or os.cpu_count() or 1,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-    )
-    return Client(cluster), cluster
-
-
 def run_sweep(
     scenarios: Sequence[Scenario],
     dist: str | Path,
@@ -303,18 +232,18 @@ def run_sweep(
     check_unique(scenarios)
     names = [s.name for s in scenarios]
     damper_path, controller_path = cosim.find_fmus(dist)
-    damper = FmuFile.read(damper_path)
-    controller = FmuFile.read(controller_path) if controller_path else None
+    damper = cluster.ShippedFile.read(damper_path)
+    controller = cluster.ShippedFile.read(controller_path) if controller_path else None
     check_scenarios(
         scenarios,
         catalogue.read_catalogue(damper_path),
         catalogue.read_catalogue(controller_path) if controller_path else None,
     )
     start = time.perf_counter()
-    client, cluster = _client(scheduler, workers)
+    client, local = cluster.client(scheduler, workers)
     records: dict[str, RunRecord] = {}
     try:
-        check_workers(client)
+        cluster.check_workers(client)
         damper_f = client.scatter(damper, broadcast=True, hash=False)
         controller_f = (
             client.scatter(controller, broadcast=True, hash=False)
@@ -341,8 +270,8 @@ def run_sweep(
             future.release()
     finally:
         client.close()
-        if cluster is not None:
-            cluster.close()
+        if local is not None:
+            local.close()
     result = SweepResult(
         [records[n] for n in names],
         None,
@@ -707,7 +636,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = run_sweep(
             scenarios, args.dist, args.out, args.scheduler, args.workers, args.series
         )
-    except VersionMismatchError as e:
+    except cluster.VersionMismatchError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     print(

@@ -291,7 +291,56 @@ def noise(doc: Doc, inp: Inputs) -> None:
     )
 
 
+def distributed(doc: Doc, inp: Inputs) -> None:
+    """How the protocol ran when it ran on dask (`mrseat.table2_cluster`), and the 1 vs 2
+    workers timing; absent for a protocol trained by `export train` in one process."""
+    path = inp.models / "cluster.json"
+    if not path.is_file():
+        doc.para(
+            "These models were trained in one process (`export train`); the dask protocol "
+            "(`validation/run --paper-scale`) writes `cluster.json` beside them."
+        )
+        return
+    c = read_json(path)
+    failed = [t for t in c["tasks"] if t["status"] != "ok"]
+    doc.para(
+        f"Trained on dask (`{c['command']}`): {len(c['tasks'])} runs as tasks on "
+        f"{c['workers']} worker(s) "
+        + (
+            f"of the scheduler `{c['scheduler']}`"
+            if c["scheduler"]
+            else "(local cluster)"
+        )
+        + f", wall time {c['wall_s'] / 60:.1f} min."
+    )
+    for t in failed:
+        doc.missing.append(
+            f"Table 2: {t['trainer']} run {t['run']} failed: {t['error']}"
+        )
+        doc.para(f"**Failed:** {t['trainer']} run {t['run']}: {t['error']}.")
+    scaling = inp.out / "table2_scaling" / "scaling.json"
+    if scaling.is_file():
+        sc = read_json(scaling)
+        w = sc["wall_s"]
+        doc.para(
+            f"Shortened protocol ({' '.join(sc['train_args'])}, {len(sc['trainers'])} "
+            f"trainers) on local clusters on this {sc['cores']}-core machine: 1 worker "
+            f"{w['1']:.1f} s, 2 workers {w['2']:.1f} s (speed-up "
+            f"{sc['speed_up_2_vs_1']:.2f}); the two give "
+            + ("identical scores." if sc["same_scores"] else "**different scores**.")
+        )
+
+
 def table2_section(doc: Doc, inp: Inputs) -> None:
     doc.heading(1, "Table 2: inverse-model prediction error (ours beside the paper's)")
-    for fn in (budget, table, baselines, closed_loop, noise, runs, monotonicity):
+    for fn in (
+        budget,
+        distributed,
+        table,
+        baselines,
+        closed_loop,
+        noise,
+        runs,
+        monotonicity,
+    ):
         part(doc, inp, fn)

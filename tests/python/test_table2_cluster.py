@@ -1,0 +1,57 @@
+"""The Table 2 protocol on dask (`mrseat.table2_cluster`) at CI size: every run a task on a
+local cluster, the runs combined by `export combine`; a run that fails (here: every CSA run, by a
+wrapper around the `export` program that exits as a diverging training would) is recorded with
+its reason, the others complete and are combined, the command exits non-zero and the report's
+Table 2 section names the failures."""
+
+import json
+
+import pytest
+from conftest import REPO
+from mrseat import table2_cluster
+from mrseat.report.document import Doc
+from mrseat.report.inputs import Inputs
+from mrseat.report.table2 import distributed
+
+
+@pytest.fixture(scope="module")
+def export_program():
+    path = REPO / table2_cluster.DEFAULT_EXPORT
+    if not path.is_file():
+        pytest.fail(
+            f"{path} is missing: cargo build --release -p export", pytrace=False
+        )
+    return path
+
+
+def test_a_failed_run_is_recorded_the_others_are_combined(tmp_path, export_program):
+    wrapper = tmp_path / "export"
+    wrapper.write_text(
+        "#!/bin/sh\n"
+        'case "$*" in *"--trainer csa"*) echo "csa run: NaN in the fitness" >&2; exit 3;; esac\n'
+        f'exec {export_program} "$@"\n'
+    )
+    wrapper.chmod(0o755)
+    out = tmp_path / "models"
+    args = ["--out", str(out), "--runs", "2", "--population", "2", "--iterations", "2"]
+    args += ["--trainers", "hybrid", "csa", "--workers", "1", "--export", str(wrapper)]
+    assert table2_cluster.main(args) == 1
+    record = json.loads((out / "cluster.json").read_text())
+    status = {(t["trainer"], t["run"]): t for t in record["tasks"]}
+    assert {k: t["status"] for k, t in status.items()} == {
+        ("hybrid", 0): "ok",
+        ("hybrid", 1): "ok",
+        ("csa", 0): "failed",
+        ("csa", 1): "failed",
+    }
+    assert "exit 3: csa run: NaN in the fitness" in status[("csa", 0)]["error"]
+    assert (out / "anfis.json").is_file() and not (out / "csa_anfis.json").exists()
+    table = json.loads((out / "table2.json").read_text())
+    assert [(s["trainer"], s["runs"]) for s in table["summaries"]] == [("hybrid", 2)]
+    assert table["plan"]["runs"] == 2 and "only_run" not in table["plan"]
+    doc = Doc("t")
+    distributed(doc, Inputs(out, tmp_path, tmp_path, tmp_path))
+    assert "2 worker" not in doc.markdown() and "1 worker(s)" in doc.markdown()
+    assert sorted(doc.missing) == [
+        f"Table 2: csa run {k} failed: {status[('csa', k)]['error']}" for k in (0, 1)
+    ]
