@@ -448,3 +448,26 @@ def test_the_default_matrix_runs_every_preset_and_sensor_mode_of_the_fmu():
     # An FMU without these parameters: one plain variant.
     plain = catalogue.Catalogue("no enumerations", {}, (), ())
     assert catalogue.matrix_variants(plain, quick=False) == [scenarios.Variant()]
+
+
+def test_noisy_variants_tell_the_controller_the_noise_the_master_adds(dist_dir):
+    """With the master's sensor noise on, the controller's filters get its variances
+    (`sensors.filter_variances`), and those are the variances of the noise drawn."""
+    from mrseat import interface, sensors
+
+    cat = catalogue.read_catalogue(dist_dir / cosim.CONTROLLER_FILE)
+    told = sensors.filter_variances(interface.DEFAULT_STEP)
+    noisy = [
+        v
+        for v in catalogue.matrix_variants(cat, False) + catalogue.noise_variants(cat)
+        if v.sensor_noise
+    ]
+    assert len(noisy) == 3
+    for v in noisy:
+        assert {k: v.controller[k] for k in told} == told, v.tag
+    for v in catalogue.matrix_variants(cat, False):
+        assert v.sensor_noise or "r_a" not in v.controller
+    drawn = sensors.SensorNoise.draw(3, 200_000, interface.DEFAULT_STEP)
+    accel = drawn.seat_acceleration - drawn.seat_acceleration.mean()
+    assert np.var(accel) == pytest.approx(told["r_a"], rel=0.02)
+    assert np.var(drawn.stroke) == pytest.approx(told["r_stroke"], rel=0.02)

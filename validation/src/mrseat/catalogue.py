@@ -22,6 +22,7 @@ from pathlib import Path
 
 from fmpy.model_description import read_model_description
 
+from mrseat import interface, sensors
 from mrseat.scenarios import Variant
 
 STRATEGY = "strategy"  # the parameter that selects the control law (a stable name, docs/design.md)
@@ -206,8 +207,9 @@ def read_catalogue(path: str | Path) -> Catalogue:
 def matrix_variants(cat: Catalogue, quick: bool) -> list[Variant]:
     """The controller settings the default sweep runs: every ``preset`` × every
     ``sensors`` value the FMU has (the master's noise on with any but the first, ideal,
-    sensor value), or only the first of each (the FMU lists ``paper`` and ``ideal``
-    first) when ``quick``; one plain variant for an FMU without these parameters."""
+    sensor value, the controller's filters told its variances), or only the first of each
+    (the FMU lists ``paper`` and ``ideal`` first) when ``quick``; one plain variant for an
+    FMU without these parameters."""
     axes = []
     for name in (PRESET, SENSORS):
         p = cat.parameters.get(name)
@@ -221,18 +223,29 @@ def matrix_variants(cat: Catalogue, quick: bool) -> list[Variant]:
         controller = {name: value for name, _, value in combo}
         noise = any(name == SENSORS and k > 0 for name, k, _ in combo)
         tag = "_".join(str(value) for _, _, value in combo)
-        variants.append(Variant(tag, controller, noise))
+        variants.append(Variant(tag, controller | _told(cat, noise), noise))
     return variants
+
+
+def _told(cat: Catalogue, noise: bool) -> dict[str, float]:
+    """With the master's sensor noise on: its variances for the controller's filters
+    (`sensors.filter_variances`, the parameters this FMU has)."""
+    if not noise:
+        return {}
+    told = sensors.filter_variances(interface.DEFAULT_STEP)
+    return {k: v for k, v in told.items() if k in cat.parameters}
 
 
 def noise_variants(cat: Catalogue) -> list[Variant]:
     """The sensor settings of the robustness matrix: noise off (the FMU's defaults, ideal
     sensing), and noise on with every other ``sensors`` value the FMU has (realistic
-    sensing fed the master's noisy signals); only the first for an FMU without it."""
+    sensing fed the master's noisy signals, its filters told their variances); only the
+    first for an FMU without it."""
     variants = [Variant()]
     p = cat.parameters.get(SENSORS)
     if p is not None and p.type == "Enumeration":
         variants += [
-            Variant(f"noisy_{i.name}", {SENSORS: i.name}, True) for i in p.items[1:]
+            Variant(f"noisy_{i.name}", {SENSORS: i.name} | _told(cat, True), True)
+            for i in p.items[1:]
         ]
     return variants

@@ -5,7 +5,7 @@ Accelerometers (seat and cab floor, one part each): Analog Devices ADXL357 (low-
 MEMS accelerometer), data sheet Rev. A: noise spectral density 75 µg/√Hz (all axes), 0 g
 offset against temperature 0.75 mg/°C maximum. Per communication step ``h`` the white noise
 has the standard deviation ``75 µg/√Hz · √(1/(2h))`` (its band up to the Nyquist frequency:
-0.0236 m/s² at 1 ms). The bias is the offset drift over a 20 °C departure from the
+0.0164 m/s² at 1 ms). The bias is the offset drift over a 20 °C departure from the
 calibration temperature, 0.75 mg/°C · 20 °C = 15 mg = 0.147 m/s², constant over a run, its
 sign drawn from the seed (independently for each accelerometer).
 
@@ -46,3 +46,13 @@ class SensorNoise:
         cab = ACCEL_BIAS * signs[1] + sigma_a * rng.standard_normal(steps)
         stroke = STROKE_NOISE * rng.standard_normal(steps)
         return cls(seat, cab, stroke)
+
+
+def filter_variances(step: float) -> dict[str, float]:
+    """The noise variances of these sensors at the communication step ``step``, by the
+    `SeatController.fmu` parameter that tells its Kalman filters (`r_a`: accelerometer,
+    `r_stroke`: stroke sensor); the bias is left to the controller's high-pass."""
+    return {
+        "r_a": ACCEL_NOISE_DENSITY**2 * 0.5 / step,
+        "r_stroke": STROKE_NOISE**2,
+    }
