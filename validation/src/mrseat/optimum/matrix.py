@@ -80,16 +80,17 @@ def _solve(run: Run, dist: Path, out: Path, extra: Sequence[str]) -> dict:
         "--seed",
         str(run.seed),
         "--dist",
-        str(dist),
+        str(dist.resolve()),
         "--out",
-        str(folder),
+        str(folder.resolve()),
         *(["--shock"] if run.shock else []),
         *extra,
     ]
     start = time.perf_counter()
     with open(folder / "log.txt", "w", encoding="utf-8") as log:
+        # In the run's folder: the NLP compiler's scratch files land there.
         code = subprocess.run(
-            cmd, check=False, stdout=log, stderr=subprocess.STDOUT
+            cmd, check=False, cwd=folder, stdout=log, stderr=subprocess.STDOUT
         ).returncode
     record = asdict(run) | {"command": cmd[1:], "wall_s": time.perf_counter() - start}
     if code != 0:
