@@ -538,7 +538,7 @@ def test_figures_are_written_and_linked(built):
     assert "<strong>On our data ICSA-ANFIS-ADRC does not beat" in built["html"]
 
 
-def test_missing_inputs_degrade_gracefully(tmp_path, capsys):
+def test_missing_inputs_are_noted_and_the_command_fails(tmp_path, capsys):
     out = tmp_path / "out"
     code = build.main(
         [
@@ -552,7 +552,8 @@ def test_missing_inputs_degrade_gracefully(tmp_path, capsys):
             str(out),
         ]
     )
-    assert code == 0
+    assert code == 1, "an incomplete report is written, and the command says it failed"
+    assert "the report is incomplete" in capsys.readouterr().err
     md = (out / names.REPORT_MD).read_text()
     assert (out / names.REPORT_HTML).is_file()
     notes = re.findall(r"\*\*Not available:\*\* (.*)", md)

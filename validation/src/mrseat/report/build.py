@@ -78,12 +78,18 @@ def write_report(
         Path(ssp),
         None if optimum is None else Path(optimum),
     )
+    md, page, _ = _write(inp)
+    return md, page
+
+
+def _write(inp: Inputs) -> tuple[Path, Path, list[str]]:
+    """The report written into ``inp.out``: its two paths and its missing parts."""
     inp.out.mkdir(parents=True, exist_ok=True)
     doc = build(inp)
     md, page = inp.out / REPORT_MD, inp.out / REPORT_HTML
     md.write_text(doc.markdown(), encoding="utf-8")
     page.write_text(doc.html(), encoding="utf-8")
-    return md, page
+    return md, page, list(dict.fromkeys(doc.missing))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -124,19 +130,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         parser.error(f"--out {out} exists and is not a directory")
+    inp = Inputs(
+        Path(args.models),
+        Path(args.damper),
+        Path(args.sweep),
+        out,
+        None if args.robustness is None else Path(args.robustness),
+        tuple(Path(d) for d in args.noisy_models),
+        Path(args.ssp),
+        None if args.optimum is None else Path(args.optimum),
+    )
     try:
-        md, page = write_report(
-            args.models,
-            args.damper,
-            args.sweep,
-            out,
-            args.robustness,
-            args.noisy_models,
-            args.ssp,
-            args.optimum,
-        )
+        md, page, missing = _write(inp)
     except OSError as e:
         print(f"error: cannot write the report into {out}: {e}", file=sys.stderr)
         return 2
     print(f"report: {md}, {page} (figures in {out / FIGURES_DIR})")
+    if missing:
+        print(
+            f"the report is incomplete: {len(missing)} part(s) lack an input:",
+            file=sys.stderr,
+        )
+        for m in missing:
+            print(f"  - {m}", file=sys.stderr)
+        return 1
     return 0
