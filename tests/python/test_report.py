@@ -673,8 +673,8 @@ def test_scenarios_that_differ_only_in_omega_c_are_two_report_rows(tmp_path):
     (road,) = loaded.roads
     rows = loaded.control_rows(road)
     assert [(label, m["rms_driver_acc"].mean) for label, _, m in rows] == [
-        ("ICSA-ANFIS-ADRC (omega_c = 50.0)", 0.5),
-        ("ICSA-ANFIS-ADRC (omega_c = 80.0)", 0.7),
+        ("ICSA-ANFIS-ADRC (omega_c = 50)", 0.5),
+        ("ICSA-ANFIS-ADRC (omega_c = 80)", 0.7),
     ]
 
 

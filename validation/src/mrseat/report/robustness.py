@@ -51,8 +51,7 @@ def ratios(sw: Sweep) -> tuple[dict[tuple, list[tuple[float, Road]]], list[Road]
 
 def _label(sw: Sweep, c: Control) -> str:
     """A strategy's label with the parameters its scenario sets and the noise, short."""
-    extra = [f"{k} = {v}" for k, v in c.controller]
-    extra += ["sensor noise"] if c.sensor_noise else []
+    extra = sw.settings(c)
     return sw.label_of(c.strategy).split(":")[0] + (
         f" ({', '.join(extra)})" if extra else ""
     )

@@ -101,15 +101,24 @@ class Sweep:
         """A strategy's label: its item's description in the modelDescription."""
         return self.catalogue.label(catalogue.STRATEGY, strategy)
 
-    def control_label(self, c: Control) -> str:
-        """A strategy's label, with the parameters its scenario sets (`name = value`,
-        enumerated ones by their item names, e.g. `preset = paper`) and the sensor noise."""
-        extra = [f"{k} = {v}" for k, v in c.controller]
+    @staticmethod
+    def settings(c: Control) -> list[str]:
+        """The parameters a control's scenario sets (`name = value`, enumerated ones by their
+        item names, e.g. `preset = paper`, reals to 4 digits) and its sensor noise."""
+        extra = [
+            f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
+            for k, v in c.controller
+        ]
         if c.sensor_noise:
             extra.append(
                 "sensor noise"
                 + ("" if c.noise_seed is None else f" (seed {c.noise_seed})")
             )
+        return extra
+
+    def control_label(self, c: Control) -> str:
+        """A strategy's label with `settings`."""
+        extra = self.settings(c)
         label = self.label_of(c.strategy)
         return label + (" (" + ", ".join(extra) + ")" if extra else "")
 
