@@ -94,8 +94,11 @@ def _solve(run: Run, dist: Path, out: Path, extra: Sequence[str]) -> dict:
         ).returncode
     record = asdict(run) | {"command": cmd[1:], "wall_s": time.perf_counter() - start}
     if code != 0:
-        tail = (folder / "log.txt").read_text(encoding="utf-8").strip().splitlines()
-        reason = tail[-1] if tail else "no output"
+        lines = (folder / "log.txt").read_text(encoding="utf-8").strip().splitlines()
+        ours = [
+            ln for ln in lines if ln.startswith("optimum: ")
+        ]  # the CLI's own reasons
+        reason = (ours or lines or ["no output"])[-1]
         return record | {"status": "failed", "error": f"exit {code}: {reason}"}
     return record | {"status": "ok", "summary": f"{run.name}/summary.json"}
 

@@ -34,7 +34,9 @@ class Settings:
     )
     eps: tuple[float, ...] = EPS_CONTINUATION
     wk: bool = False  # objective: W_k-weighted instead of plain driver acceleration
-    max_iter: int = 1000
+    max_iter: int = (
+        3000  # per continuation stage; a shock window may need more than 1000
+    )
     tol: float = 1e-7
     jit: bool = True  # compile the NLP (gcc): ~25 s per build, ~3x faster solves
 
