@@ -1664,7 +1664,9 @@ fn instance_free_functions_and_instantiate() {
         assert_eq!(l.fmi2GetInteger(c, &strategy_vr, 1, &mut strategy), OK);
         l.fmi2FreeInstance(c);
     }
-    assert_eq!(strategy, 5);
+    // Its start value: the default preset's (tuned) strategy.
+    let tuned = seat_controller::ControllerParams::preset(seat_controller::Preset::Tuned);
+    assert_eq!(strategy, seat_controller::Choice::code(tuned.strategy));
 
     // No usable resource location: the damper needs none; the controller's ANFIS strategies
     // fail to initialise with the reason, its exact inverse (strategy 6) does not need one.
