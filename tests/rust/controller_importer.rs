@@ -234,8 +234,10 @@ fn bad_parameters_are_refused_with_a_message() {
     }
 }
 
+/// Initialise the ICSA-ANFIS-ADRC (a strategy that loads the model) with `inverse_model = path`.
 fn init_with_model(import: &Fmi2Import, name: &str, path: &str) -> Result<(), String> {
     let mut c = import.instantiate_cs(name, false, true).unwrap();
+    c.set_integer(&[vr(import, "strategy")], &[5]).unwrap();
     c.set_string(
         &[vr(import, "inverse_model")],
         &[CString::new(path).unwrap()],
