@@ -57,7 +57,8 @@ const EXTRA_OUTPUTS: &[(&str, &str)] = &[
 ];
 
 /// The nominal scenario: ISO 8608 class D at 1 m/s, road seed 0 (the plant's built-in road), 60 s,
-/// ADRC with the ICSA-ANFIS inverse (strategy 5, the paper's controller), the damper of Table 1.
+/// the controller at its defaults (its `strategy` is not set: libcosim ignores Enumeration
+/// variables, so every engine runs the default), the damper of Table 1.
 /// The road runs 1 s longer than the experiment for masters whose summed time overshoots the stop
 /// time by a step (fmpy's `simulate_ssp`); at 1 m/s its first 60 s are those of a 60 s road.
 pub const NOMINAL: &[(&str, &str, Value)] = &[
@@ -67,7 +68,6 @@ pub const NOMINAL: &[(&str, &str, Value)] = &[
     ("SeatCab", "road_seed", Value::Integer(0)),
     ("SeatCab", "road_duration", Value::Real(61.0)),
     ("SeatCab", "road_rate", Value::Real(1000.0)),
-    ("SeatController", "strategy", Value::Integer(5)),
 ];
 
 fn variable<'a>(info: &'a ModelInfo, name: &str) -> Result<&'a Variable> {

@@ -22,11 +22,11 @@ FMUS = ("MRDamper", "SeatController", "SeatCab")
 STOP, STEP = 3.0, 1e-3
 # The engines couple in other orders than our master (Jacobi: the command and the force reach
 # the plant one step later; the master holds the force as the step mean), a first-order
-# difference in h. Measured over 3 s at 1 ms with the tuned (default) controller, whose
-# saturation-aware command switches between 0 A and I_max one step apart in the two orders:
-# 5.2 % pointwise (both engines), 0.18 % (fmpy) and 0.20 % (libcosim) in the rms after the first
-# second (with the paper preset: 2.7 %, 0.14 %, 0.18 %).
-POINTWISE = 0.10  # max |a_engine - a_master| relative to the master's rms
+# difference in h. Measured over 3 s at 1 ms with the controller's default (the tuned sh_add
+# switching law, whose current jumps between 0 A and I_max one step apart in the two orders):
+# 10.1 % pointwise (both engines, which agree with each other to 1e-13), 0.20 % (fmpy) and
+# 0.23 % (libcosim) in the rms after the first second.
+POINTWISE = 0.15  # max |a_engine - a_master| relative to the master's rms
 RMS = 0.005  # relative difference of the rms driver acceleration
 
 
@@ -143,3 +143,24 @@ def test_engine_refuses_a_broken_copy(ssp, tmp_path, engine, case, words):
     for w in words:
         assert w in refused.value.reason, refused.value.reason
     shutil.rmtree(tmp_path, ignore_errors=True)
+
+
+def test_enumerations_are_not_bound_away_from_their_defaults(ssp, tmp_path):
+    """libcosim ignores FMI 2.0 Enumeration variables: a binding that moves one off its
+    start value would make the engines run different systems."""
+    with zipfile.ZipFile(ssp) as z:
+        z.extractall(tmp_path)
+    models = {
+        f: read_model_description(tmp_path / "resources" / f"{f}.fmu") for f in FMUS
+    }
+    bound = 0
+    for c in etree.fromstring(_ssd(ssp)).iter("{*}Component"):
+        component = c.get("name")
+        for p in c.iter("{*}Parameter"):
+            name = p.get("name")
+            var = next(v for v in models[component].modelVariables if v.name == name)
+            if var.type == "Enumeration":
+                (value,) = list(p)
+                assert value.get("value") == var.start, f"{component}.{name}"
+                bound += 1
+    assert bound >= 1  # SeatCab.road_class (class D, its default)

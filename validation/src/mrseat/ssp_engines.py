@@ -1,5 +1,5 @@
 """`dist/SeatSuspension.ssp` run by three engines on the nominal scenario it holds (ISO 8608
-class D, 1 m/s, road seed 0, strategy 5), each returning the driver acceleration on the grid
+class D, 1 m/s, road seed 0, the controller at its defaults), each returning the driver acceleration on the grid
 ``t_k = k h``:
 
 - ``fmpy``: `fmpy.ssp.simulate_ssp`. It does not apply the SSD's parameter bindings itself, so
@@ -155,19 +155,21 @@ def run_libcosim(ssp: str | Path, stop_time: float, step: float) -> Run:
 
 def run_master(dist: str | Path, stop_time: float, step: float) -> Run:
     """The nominal scenario through the Table 4 pipeline (Python plant and road)."""
-    from mrseat import cosim, sweep
+    from mrseat import catalogue, cosim, sweep
     from mrseat.scenarios import Scenario
 
+    dist = Path(dist)
+    controller = catalogue.read_catalogue(dist / cosim.CONTROLLER_FILE)
+    default = controller.parameter(catalogue.STRATEGY)
     scenario = Scenario(
         name="nominal",
         speed=1.0,
         seed=0,
-        strategy="adrc_icsa_anfis",
+        strategy=next(i.name for i in default.items if str(i.value) == default.start),
         duration=stop_time,
         step=step,
         drop_first=0.0,  # `Run.rms` drops the start
     )
-    dist = Path(dist)
     result = sweep.simulate_scenario(
         scenario, dist / "MRDamper.fmu", dist / cosim.CONTROLLER_FILE
     )
