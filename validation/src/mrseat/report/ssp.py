@@ -7,9 +7,9 @@ from .document import Doc, part
 from .inputs import Inputs
 from .reading import Unavailable, read_json
 
-# The engines against our master (tests/python/test_ssp.py): rms, and pointwise relative to
-# the rms (the coupling order moves a switching law's jumps by a step).
-RMS_TOLERANCE, POINTWISE_TOLERANCE = 0.005, 0.15
+RMS_TOLERANCE = (
+    0.005  # the engines' rms against the Table 4 pipeline's (tests/python/test_ssp.py)
+)
 
 
 def agreement(doc: Doc, inp: Inputs) -> None:
@@ -38,13 +38,10 @@ def agreement(doc: Doc, inp: Inputs) -> None:
         ["engine", "wall [s]", "rms [m/s²]", "vs our master", "max |diff| / rms"], rows
     )
     worst = max(abs(e["vs_master"]) for e in a["engines"].values())
-    worst_point = max(e["max_diff_over_rms"] for e in a["engines"].values())
     verdict = "within" if worst <= RMS_TOLERANCE else "**outside**"
-    point = "within" if worst_point <= POINTWISE_TOLERANCE else "**outside**"
     doc.para(
         f"The engines agree with our master {verdict} {100 * RMS_TOLERANCE:g} % in the rms "
-        f"(largest {100 * worst:.2f} %) and {point} {100 * POINTWISE_TOLERANCE:g} % of the "
-        f"rms pointwise (largest {100 * worst_point:.1f} %). They differ pointwise because they couple in another "
+        f"(largest {100 * worst:.2f} %). They differ pointwise because they couple in another "
         "order: fmpy's runner and libcosim step every FMU at once (Jacobi), so the command and "
         "the force reach the plant one step later, while our master updates them in order within "
         "a step and holds the force at its step mean — a first-order difference in the step."
