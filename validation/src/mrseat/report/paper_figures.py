@@ -101,7 +101,8 @@ def series(doc: Doc, inp: Inputs) -> None:
     )
     for road in order:
         controls: list[tuple[str, str, Control]] = [
-            (sweep.label_of(s), s, Control(s, None)) for s in ADRC
+            (sweep.label_of(s), s, sweep.paper_control(road, s) or Control(s, None))
+            for s in ADRC
         ]
         bp = sweep.best_passive(road)
         if bp is not None:

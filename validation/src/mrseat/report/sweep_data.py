@@ -46,9 +46,9 @@ class Sweep:
             text += f", {road.duration:g} s at {1e3 * road.step:g} ms"
         return text
 
-    def strategy(self, road: Road, s: str) -> dict[str, Stats] | None:
-        """Strategy ``s`` as the paper runs it: no parameter set by the scenario but the
-        paper's settings (`PAPER_SETTINGS`), no sensor noise."""
+    def paper_control(self, road: Road, s: str) -> Control | None:
+        """The run of strategy ``s`` as the paper runs it: no parameter set by the scenario
+        but the paper's settings (`PAPER_SETTINGS`), no sensor noise."""
         matches = [
             c
             for c in self.runs[road]
@@ -60,7 +60,12 @@ class Sweep:
             raise ScenarioError(
                 f"{road}: several runs of {s} count as the paper's: {matches}"
             )
-        return self.runs[road][matches[0]] if matches else None
+        return matches[0] if matches else None
+
+    def strategy(self, road: Road, s: str) -> dict[str, Stats] | None:
+        """Strategy ``s`` as the paper runs it (`paper_control`), its metrics."""
+        c = self.paper_control(road, s)
+        return None if c is None else self.runs[road][c]
 
     def best_passive(self, road: Road) -> tuple[float, dict[str, Stats]] | None:
         """The constant current with the lowest mean rms driver acceleration over its
