@@ -102,7 +102,7 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
         f"claims within 1 % (largest difference {100 * worst_claim:.2f} %), and the optimum is "
         "at or below the best constant current and every controller on its road. The "
         "smoothing of the damper's non-smooth terms, at the last continuation stage, changes "
-        f"the forward force by at most {100 * worst_smooth:.2f} % (normalised rms, on the "
+        f"the forward force by at most {100 * worst_smooth:.2g} % (normalised rms, on the "
         "damper test of docs/equations.md at 0, 1.5 and 3 A)."
     )
 
