@@ -93,6 +93,56 @@ def test_a_solve_that_does_not_converge_is_an_error_naming_the_window():
         )
 
 
+class _FailsNarrow:
+    """An IPOPT solver that reports non-convergence at every width below 1 mm/s."""
+
+    def __init__(self, real):
+        self.real, self.narrow = real, False
+
+    def __call__(self, **args):
+        self.narrow = args["p"][0] < 1.0
+        return self.real(**args)
+
+    def stats(self):
+        stats = dict(self.real.stats())
+        if self.narrow:
+            stats["return_status"] = "Maximum_Iterations_Exceeded"
+        return stats
+
+
+def test_a_narrower_stage_that_does_not_converge_keeps_the_last_converged_one(
+    monkeypatch,
+):
+    from mrseat.optimum import nlp
+
+    real = nlp.WindowSolver._solver
+
+    def failing(self, n, warm):
+        solver, outputs = real(self, n, warm)
+        return _FailsNarrow(solver), outputs
+
+    road = _road_mm(_road())
+    kwargs = {"window": DURATION, "keep": DURATION, "log": lambda _: None}
+    wide = solve_span(
+        SeatParams(), bouc_wen_ref.DamperParams(), road, Settings(**CI), **kwargs
+    )
+    monkeypatch.setattr(nlp.WindowSolver, "_solver", failing)
+    settings = Settings(**(CI | {"eps": (1.0, 0.3)}))
+    span = solve_span(
+        SeatParams(), bouc_wen_ref.DamperParams(), road, settings, **kwargs
+    )
+    (window,) = span.windows
+    assert window.eps_reached == 1.0
+    # The 0.3 stage was tried warm, then cold, and both failed.
+    assert [(s["eps"], s["status"]) for s in window.stages] == [
+        (1.0, "Solve_Succeeded"),
+        (0.3, "Maximum_Iterations_Exceeded"),
+        (0.3, "Maximum_Iterations_Exceeded"),
+    ]
+    np.testing.assert_array_equal(span.currents, wide.currents)
+    assert window.cost == pytest.approx(wide.windows[0].cost, rel=1e-12)
+
+
 def test_cli_writes_the_schedule_and_the_metrics(
     tmp_path, dist_dir, controller_fmu_path
 ):
@@ -133,17 +183,46 @@ def test_matrix_marks_a_failed_run_completes_the_others_and_the_report_says_so(
     args += ["--roads", "v1_shock", "--seeds", "0", "-1", "--jobs", "2"]
     assert matrix.main(args) == 1
     index = json.loads((out / "optimum.json").read_text())
-    by_seed = {r["seed"]: r for r in index["runs"]}
-    assert by_seed[0]["status"] == "ok", by_seed[0]
-    assert by_seed[-1]["status"] == "failed"
-    assert "seed must be an integer >= 0" in by_seed[-1]["error"]
-    summary = json.loads((out / by_seed[0]["summary"]).read_text())
-    assert summary["road"]["shock"] is True
+    by_name = {r["name"]: r for r in index["runs"]}
+    assert set(by_name) == {"v1_shock_s0", "v1_shock_s-1", "v1_shock_s0_wk"}
+    assert by_name["v1_shock_s0"]["status"] == "ok", by_name["v1_shock_s0"]
+    assert by_name["v1_shock_s-1"]["status"] == "failed"
+    assert "seed must be an integer >= 0" in by_name["v1_shock_s-1"]["error"]
+    summary = json.loads((out / by_name["v1_shock_s0"]["summary"]).read_text())
+    assert summary["road"]["shock"] is True and summary["objective"] == "rms_driver_acc"
+    wk = json.loads((out / by_name["v1_shock_s0_wk"]["summary"]).read_text())
+    assert wk["objective"] == "wk_rms_driver"
     doc = Doc("t")
     optimum_section(doc, Inputs(tmp_path, tmp_path, tmp_path, tmp_path, optimum=out))
     text = doc.markdown()
     assert "| v1_shock | 1 |" in text and "| sh_add |" in text
-    assert any("v1_shock seed -1 failed" in m for m in doc.missing)
+    assert "optimum W_k" in text
+    assert any("v1_shock_s-1 failed" in m for m in doc.missing)
+    # No longer-window run on this road: that part says so.
+    assert any("longer-window" in m for m in doc.missing)
+    # Running the failed run again replaces its entry and keeps the others.
+    assert matrix.main(args + ["--only", "v1_shock_s-1"]) == 1
+    again = json.loads((out / "optimum.json").read_text())
+    assert again["reran"] == ["v1_shock_s-1"]
+    assert [r["name"] for r in again["runs"]] == [r["name"] for r in index["runs"]]
+    assert again["runs"][0] == index["runs"][0]
+    with pytest.raises(SystemExit):
+        matrix.main(args + ["--only", "v2_shock_s0"])  # not in this matrix
+
+
+def test_matrix_runs_every_road_and_seed_then_the_studies_at_the_first_seed():
+    from mrseat.optimum import matrix
+
+    names = [r.name for r in matrix.runs((3, 4))]
+    nominal = [f"{r}_s{s}" for r in matrix.ROADS for s in (3, 4)]
+    assert sorted(names[: len(nominal)]) == sorted(nominal)
+    assert sorted(names[len(nominal) :]) == sorted(
+        [f"{r}_s3_wk" for r in matrix.ROADS] + [f"{matrix.LONG_ROAD}_s3_long"]
+    )
+    long = next(r for r in matrix.runs((3,)) if r.study == "long")
+    assert long.args(matrix.FULL)[-4:] == ["--keep", "6", "--objective", "rms"]
+    window = long.args(matrix.FULL).index("--window")
+    assert long.args(matrix.FULL)[window + 1] == "8"
 
 
 def test_shock_road_is_the_scenarios_bump(tmp_path, dist_dir, controller_fmu_path):

@@ -29,7 +29,7 @@ from mrseat.seat_model import SeatParams
 from . import baselines, smoothing
 from .model import MM, ROAD_STEP
 from .nlp import EPS_CONTINUATION, OptimumError, Settings
-from .windows import solve_span
+from .windows import KEEP, WINDOW, solve_span
 
 REPLAY_TOLERANCE = 0.01  # the FMU replay must give the claimed cost within 1 %
 INTERIOR_MARGIN = 1e-3  # × I_max: "strictly inside" is this far from both bounds
@@ -49,8 +49,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     )
     parser.add_argument("--drop", type=float, default=4.0, help="s dropped (metrics)")
     parser.add_argument("--objective", choices=("rms", "wk"), default="rms")
-    parser.add_argument("--window", type=float, default=5.0, help="s optimised")
-    parser.add_argument("--keep", type=float, default=4.0, help="s kept per window")
+    parser.add_argument("--window", type=float, default=WINDOW, help="s optimised")
+    parser.add_argument("--keep", type=float, default=KEEP, help="s kept per window")
     parser.add_argument("--hold", type=float, default=0.01, help="s, current held")
     parser.add_argument("--substeps", type=int, default=2, help="RK4 steps per 1 ms")
     parser.add_argument(

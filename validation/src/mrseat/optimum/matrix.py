@@ -1,11 +1,15 @@
 """``python -m mrseat.optimum.matrix --dist dist --out DIR [--quick] [--jobs N]``: the
 semi-active optimum (`python -m mrseat.optimum`) on the four Table 4 roads (1 and 2 m/s, random
-and shock) for several road seeds, one process per road and seed.
+and shock) for several road seeds, one process per road and seed, and at the first seed two
+studies: the W_k-weighted objective on every road, and longer windows on the 2 m/s shock road
+(the window edges must not matter).
 
-Writes ``DIR/<road>_s<seed>/`` (each run's ``summary.json``, ``currents.csv`` and ``log.txt``)
-and ``DIR/optimum.json``: every run with its status (``ok`` or ``failed`` with the reason: the
-solver's message, the run's exit code). Every run is attempted; the command exits non-zero when
-any failed.
+Writes ``DIR/<run>/`` (each run's ``summary.json``, ``currents.csv`` and ``log.txt``; ``<run>``
+is ``<road>_s<seed>``, with ``_wk`` or ``_long`` for the studies) and ``DIR/optimum.json``:
+every run with its status (``ok`` or ``failed`` with the reason: the solver's message, the
+run's exit code). Every run is attempted; the command exits non-zero when any failed.
+``--only NAME...`` runs just those runs (e.g. the failed ones again) and replaces their entries
+in an existing ``DIR/optimum.json``, keeping the others.
 """
 
 from __future__ import annotations
@@ -17,31 +21,36 @@ import sys
 import time
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from mrseat.scenarios import SPEEDS
 
+from .windows import KEEP, WINDOW
+
 SEEDS = (0, 1)
 DURATION = 20.0  # s per road and seed
 DROP = 4.0  # s dropped before the metrics
+LONG_ROAD = "v2_shock"  # the window study's road: the bump is where edges could matter
+
+
+@dataclass(frozen=True)
+class Size:
+    args: tuple[str, ...]
+    window: tuple[float, float]  # s optimised, s kept
+    long_window: tuple[float, float]  # the window study's
+
+
+FULL = Size(
+    ("--duration", f"{DURATION:g}", "--drop", f"{DROP:g}"), (WINDOW, KEEP), (8.0, 6.0)
+)
 # CI: a 0.5 s span in windows of 0.3 s (0.2 s kept), current held over 20 ms, one smoothing
 # stage, the NLP not compiled (as tests/python/test_optimum.py).
-QUICK = [
-    "--duration",
-    "0.5",
-    "--drop",
-    "0",
-    "--window",
-    "0.3",
-    "--keep",
-    "0.2",
-    "--hold",
-    "0.02",
-    "--eps",
-    "1",
-    "--no-jit",
-]
+QUICK = Size(
+    ("--duration", "0.5", "--drop", "0", "--hold", "0.02", "--eps", "1", "--no-jit"),
+    (0.3, 0.2),
+    (0.5, 0.4),
+)
 
 
 @dataclass(frozen=True)
@@ -50,25 +59,41 @@ class Run:
     speed: float
     shock: bool
     seed: int
+    study: str = ""  # "" (nominal), "wk" (W_k objective) or "long" (longer windows)
 
     @property
     def name(self) -> str:
-        return f"{self.road}_s{self.seed}"
+        return f"{self.road}_s{self.seed}" + (f"_{self.study}" if self.study else "")
+
+    def args(self, size: Size) -> list[str]:
+        window, keep = size.long_window if self.study == "long" else size.window
+        objective = "wk" if self.study == "wk" else "rms"
+        return [*size.args, "--window", f"{window:g}", "--keep", f"{keep:g}"] + [
+            "--objective",
+            objective,
+        ]
 
 
 def runs(seeds: Sequence[int] = SEEDS) -> list[Run]:
-    return [
+    """Every road at every seed, then the studies at the first seed."""
+    nominal = [
         Run(f"v{v:g}_{'shock' if shock else 'random'}", v, shock, seed)
         for v in SPEEDS
         for shock in (False, True)
         for seed in seeds
     ]
+    first = [r for r in nominal if r.seed == seeds[0]]
+    return (
+        nominal
+        + [replace(r, study="wk") for r in first]
+        + [replace(r, study="long") for r in first if r.road == LONG_ROAD]
+    )
 
 
 ROADS = sorted({r.road for r in runs()})
 
 
-def _solve(run: Run, dist: Path, out: Path, extra: Sequence[str]) -> dict:
+def _solve(run: Run, dist: Path, out: Path, size: Size) -> dict:
     folder = out / run.name
     folder.mkdir(parents=True, exist_ok=True)
     cmd = [
@@ -84,7 +109,7 @@ def _solve(run: Run, dist: Path, out: Path, extra: Sequence[str]) -> dict:
         "--out",
         str(folder.resolve()),
         *(["--shock"] if run.shock else []),
-        *extra,
+        *run.args(size),
     ]
     start = time.perf_counter()
     with open(folder / "log.txt", "w", encoding="utf-8") as log:
@@ -92,7 +117,11 @@ def _solve(run: Run, dist: Path, out: Path, extra: Sequence[str]) -> dict:
         code = subprocess.run(
             cmd, check=False, cwd=folder, stdout=log, stderr=subprocess.STDOUT
         ).returncode
-    record = asdict(run) | {"command": cmd[1:], "wall_s": time.perf_counter() - start}
+    record = asdict(run) | {
+        "name": run.name,
+        "command": cmd[1:],
+        "wall_s": time.perf_counter() - start,
+    }
     if code != 0:
         lines = (folder / "log.txt").read_text(encoding="utf-8").strip().splitlines()
         ours = [
@@ -113,34 +142,46 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--roads", nargs="+", choices=ROADS, default=ROADS)
     p.add_argument("--quick", action="store_true", help="CI size (0.5 s per road)")
     p.add_argument("--jobs", type=int, default=2, help="runs at once")
+    p.add_argument("--only", nargs="+", metavar="NAME", help="run just these, update")
     a = p.parse_args(argv)
     if a.jobs < 1:
         p.error("--jobs must be >= 1")
-    extra = QUICK if a.quick else ["--duration", f"{DURATION:g}", "--drop", f"{DROP:g}"]
+    size = QUICK if a.quick else FULL
     todo = [r for r in runs(a.seeds) if r.road in a.roads]
+    index = a.out / "optimum.json"
+    kept: list[dict] = []
+    if a.only:
+        unknown = sorted(set(a.only) - {r.name for r in todo})
+        if unknown:
+            p.error(f"--only: no run {', '.join(unknown)} in this matrix")
+        if not index.is_file():
+            p.error(f"--only updates {index}, which is missing")
+        old = json.loads(index.read_text())
+        if old["quick"] != a.quick:
+            p.error(f"--only: {index} has quick = {old['quick']}, this run {a.quick}")
+        todo = [r for r in todo if r.name in a.only]
+        kept = [r for r in old["runs"] if r["name"] not in a.only]
     a.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     with ThreadPoolExecutor(a.jobs) as pool:
-        done = list(pool.map(lambda r: _solve(r, a.dist, a.out, extra), todo))
+        done = list(pool.map(lambda r: _solve(r, a.dist, a.out, size), todo))
     for r in done:
-        print(
-            f"optimum {r['road']} seed {r['seed']}: {r['status']} {r.get('error', '')}"
-        )
-    failed = [r for r in done if r["status"] != "ok"]
-    (a.out / "optimum.json").write_text(
-        json.dumps(
-            {
-                "quick": a.quick,
-                "jobs": a.jobs,
-                "wall_s": time.perf_counter() - start,
-                "runs": done,
-            },
-            indent=1,
-        )
-        + "\n"
-    )
+        print(f"optimum {r['name']}: {r['status']} {r.get('error', '')}")
+    failed = [r for r in done + kept if r["status"] != "ok"]
+    order = {r.name: k for k, r in enumerate(runs(a.seeds))}
+    record = {
+        "quick": a.quick,
+        "jobs": a.jobs,
+        "wall_s": time.perf_counter() - start,  # of this invocation
+        "runs": sorted(done + kept, key=lambda r: order.get(r["name"], len(order))),
+    }
+    if a.only:
+        record["reran"] = sorted(a.only)
+    index.write_text(json.dumps(record, indent=1) + "\n")
     if failed:
-        print(f"optimum: {len(failed)} of {len(done)} runs failed", file=sys.stderr)
+        print(
+            f"optimum: {len(failed)} of {len(done + kept)} runs failed", file=sys.stderr
+        )
         return 1
     return 0
 

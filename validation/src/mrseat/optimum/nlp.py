@@ -1,6 +1,10 @@
 """One window of the semi-active optimum: direct multiple shooting on the coil current, held
 over ``hold`` s, of the smoothed model (`model.Model`), solved by IPOPT with a continuation in
-the smoothing width ε, each stage started from the previous stage's solution.
+the smoothing width ε, each stage started from the previous stage's solution. The first stage
+must converge; when a later (narrower) one does not, the window keeps the last converged
+stage's solution and records the width it reached (`WindowSolution.eps_reached`): every width
+of the continuation changes the damper force by far less than 1 % (`smoothing.py`), and the
+span's cost is the exact model's replay of the kept currents either way.
 
 Decision variables: the state at every hold node and the current of every hold interval,
 ``0 ≤ I ≤ I_max``; constraints: the RK4 shooting map's continuity, the first node fixed to the
@@ -18,7 +22,7 @@ import numpy as np
 
 from .model import ROAD_STEP, Model
 
-EPS_CONTINUATION = (1.0, 0.3, 0.05)  # mm/s; a small width at once stalls IPOPT
+EPS_CONTINUATION = (1.0, 0.3, 0.1, 0.05)  # mm/s; a small width at once stalls IPOPT
 SOLVED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
@@ -64,6 +68,7 @@ class WindowSolution:
     acc: np.ndarray  # m/s², z̈_b at the 1 ms samples, predicted by the NLP
     a_w: np.ndarray  # m/s², W_k-weighted (zeros without W_k)
     cost: float
+    eps_reached: float  # mm/s, the narrowest smoothing width whose stage converged
     stages: list[Stage] = field(default_factory=list)
 
     @property
@@ -170,6 +175,7 @@ class WindowSolver:
         w = np.concatenate([state_guess.T.ravel(), current_guess])
         lam_x = lam_g = None
         stages: list[Stage] = []
+        reached = None
         for k, eps in enumerate(self.settings.eps):
             p = np.concatenate([[eps], z0.T.ravel()])
             args = {"x0": w, "p": p, "lbx": lbx, "ubx": ubx, "lbg": 0.0, "ubg": 0.0}
@@ -177,7 +183,7 @@ class WindowSolver:
             # it fails, a cold start from the same point.
             attempts = [True, False] if k > 0 else [False]
             for warm in attempts:
-                solver, outputs = self._solver(n, warm)
+                solver = self._solver(n, warm)[0]
                 if warm:
                     args.update(lam_x0=lam_x, lam_g0=lam_g)
                 else:
@@ -199,18 +205,23 @@ class WindowSolver:
                 if status in SOLVED:
                     break
             else:
-                raise OptimumError(
-                    f"{label}: IPOPT stopped with {status} after "
-                    f"{stats['iter_count']} iterations at eps = {eps} mm/s"
-                )
+                if reached is None:
+                    raise OptimumError(
+                        f"{label}: IPOPT stopped with {status} after "
+                        f"{stats['iter_count']} iterations at eps = {eps} mm/s"
+                    )
+                break  # keep the last converged stage
             w = np.asarray(result["x"]).ravel()
             lam_x, lam_g = result["lam_x"], result["lam_g"]
-        acc, a_w, cost = outputs(w, p)
+            reached = eps
+        p = np.concatenate([[reached], z0.T.ravel()])
+        acc, a_w, cost = self._solver(n, False)[1](w, p)
         return WindowSolution(
             currents=np.clip(w[nx * (n + 1) :], 0.0, i_max),
             states=w[: nx * (n + 1)].reshape(n + 1, nx).T,
             acc=np.asarray(acc).ravel(),
             a_w=np.asarray(a_w).ravel(),
             cost=float(cost),
+            eps_reached=reached,
             stages=stages,
         )

@@ -16,6 +16,7 @@ from .model import ROAD_STEP, Model
 from .nlp import Settings, WindowSolution, WindowSolver
 
 REPLAY_SUBSTEPS = 10  # RK4 steps per 1 ms in the exact replay (0.1 ms)
+WINDOW, KEEP = 5.0, 4.0  # s optimised, s kept per window
 
 
 class Replay:
@@ -54,6 +55,7 @@ class WindowRecord:
     cost: float
     wall_s: float
     iterations: int
+    eps_reached: float  # mm/s
     stages: list[dict[str, object]]
 
 
@@ -128,12 +130,14 @@ def solve_span(
                 sol.cost,
                 wall,
                 sol.iterations,
+                sol.eps_reached,
                 [vars(s) for s in sol.stages],
             )
         )
         log(
             f"{label}: cost {sol.cost:.6g}, {sol.iterations} IPOPT iterations, "
-            f"{wall:.1f} s ({', '.join(f'{s.eps:g}: {s.iterations}' for s in sol.stages)})"
+            f"{wall:.1f} s ({', '.join(f'{s.eps:g}: {s.iterations}' for s in sol.stages)}; "
+            f"smoothing {sol.eps_reached:g} mm/s reached)"
         )
         start += n_kept
     currents = np.concatenate(currents)

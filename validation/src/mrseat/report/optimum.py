@@ -10,8 +10,9 @@ from .inputs import Inputs
 from .reading import Unavailable, read_json
 
 
-def _runs(inp: Inputs) -> tuple[dict, dict[str, list[dict]], list[dict]]:
-    """optimum.json, the ok runs' summaries by road, and the failed runs."""
+def _runs(inp: Inputs) -> tuple[dict, dict[str, dict[str, list[dict]]], list[dict]]:
+    """optimum.json, the ok runs' summaries by study ("" nominal, "wk", "long") and road,
+    and the failed runs."""
     if inp.optimum is None:
         raise Unavailable(
             "no optimum given (`python -m mrseat.report --optimum DIR`, the output of "
@@ -20,23 +21,37 @@ def _runs(inp: Inputs) -> tuple[dict, dict[str, list[dict]], list[dict]]:
     index = read_json(inp.optimum / "optimum.json")
     if not isinstance(index, dict) or not isinstance(index.get("runs"), list):
         raise Unavailable(f"`{inp.optimum / 'optimum.json'}` holds no list `runs`")
-    by_road: dict[str, list[dict]] = {}
+    by_study: dict[str, dict[str, list[dict]]] = {}
     failed = []
     for r in index["runs"]:
         if r["status"] != "ok":
             failed.append(r)
             continue
-        by_road.setdefault(r["road"], []).append(read_json(inp.optimum / r["summary"]))
-    return index, by_road, failed
+        summary = read_json(inp.optimum / r["summary"])
+        by_study.setdefault(r["study"], {}).setdefault(r["road"], []).append(summary)
+    return index, by_study, failed
+
+
+def _shares(doc: Doc, by_road: dict[str, list[dict]]) -> None:
+    """Every controller's gap share per road (mean over the seeds)."""
+    roads = sorted(by_road)
+    names = list(next(iter(by_road.values()))[0]["gap_share"])
+    doc.table(
+        ["controller (gap share)"] + roads,
+        [
+            [n]
+            + [fmt(np.mean([x["gap_share"][n] for x in by_road[r]]), 2) for r in roads]
+            for n in names
+        ],
+    )
 
 
 def gap_table(doc: Doc, inp: Inputs) -> None:
-    index, by_road, failed = _runs(inp)
+    index, by_study, failed = _runs(inp)
     for r in failed:
-        doc.missing.append(
-            f"optimum on {r['road']} seed {r['seed']} failed: {r['error']}"
-        )
-        doc.para(f"**Failed:** {r['road']} seed {r['seed']}: {r['error']}.")
+        doc.missing.append(f"optimum run {r['name']} failed: {r['error']}")
+        doc.para(f"**Failed:** {r['name']}: {r['error']}.")
+    by_road = by_study.get("", {})
     if not by_road:
         raise Unavailable("no optimum run succeeded")
     first = next(iter(by_road.values()))[0]
@@ -53,11 +68,9 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
         "constant − optimum), mean over the seeds"
         + (" (**CI size**)." if index.get("quick") else ".")
     )
-    names = list(first["gap_share"])
-    roads = sorted(by_road)
-    rows, shares = [], {n: [] for n in names}
-    worst_claim, worst_smooth = 0.0, 0.0
-    for road_name in roads:
+    rows = []
+    worst_claim, worst_smooth, short, windows = 0.0, 0.0, 0, 0
+    for road_name in sorted(by_road):
         s = by_road[road_name]
         rows.append(
             [
@@ -69,17 +82,19 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
                 f"{100 * np.mean([x['optimum']['interior_share'] for x in s]):.0f} %",
             ]
         )
-        for n in names:
-            shares[n].append(np.mean([x["gap_share"][n] for x in s]))
         worst_claim = max(worst_claim, *(abs(x["optimum"]["fmu_vs_claim"]) for x in s))
         for x in s:
-            final = min(x["settings"]["eps_continuation_mm_s"])
+            widths = [w["eps_reached"] for w in x["windows"]]
+            short += sum(
+                wd > min(x["settings"]["eps_continuation_mm_s"]) for wd in widths
+            )
+            windows += len(widths)
             worst_smooth = max(
                 worst_smooth,
                 *(
                     e["nrms"]
                     for e in x["smoothing_force_nrms"]
-                    if e["eps_mm_s"] == final
+                    if e["eps_mm_s"] == max(widths)
                 ),
             )
     doc.table(
@@ -93,20 +108,106 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
         ],
         rows,
     )
-    doc.table(
-        ["controller (gap share)"] + roads,
-        [[n] + [fmt(v, 2) for v in shares[n]] for n in names],
-    )
+    _shares(doc, by_road)
     doc.para(
         f"Checks (each run exits non-zero otherwise): the FMU replay gives the cost the NLP "
         f"claims within 1 % (largest difference {100 * worst_claim:.2f} %), and the optimum is "
         "at or below the best constant current and every controller on its road. The "
-        "smoothing of the damper's non-smooth terms, at the last continuation stage, changes "
-        f"the forward force by at most {100 * worst_smooth:.2g} % (normalised rms, on the "
-        "damper test of docs/equations.md at 0, 1.5 and 3 A)."
+        "smoothing of the damper's non-smooth terms, at the narrowest width each window's "
+        f"continuation reached, changes the forward force by at most {100 * worst_smooth:.2g} "
+        "% (normalised rms, on the damper test of docs/equations.md at 0, 1.5 and 3 A); "
+        f"{short} of {windows} windows kept a wider width than the continuation's last "
+        "because IPOPT did not converge at the narrower one."
+    )
+
+
+def wk_table(doc: Doc, inp: Inputs) -> None:
+    """The W_k-weighted objective (ISO 2631-1), first seed of every road."""
+    by_road = _runs(inp)[1].get("wk")
+    if not by_road:
+        raise Unavailable("no W_k-weighted optimum run (the matrix's `wk` study)")
+    doc.para(
+        "The same optimum for the W_k-weighted driver acceleration (ISO 2631-1, the "
+        "comfort weighting of vertical vibration): objective, best constant current and "
+        "gap shares all in W_k-weighted rms."
+    )
+    rows = []
+    for road_name in sorted(by_road):
+        s = by_road[road_name]
+        rows.append(
+            [
+                road_name,
+                str(len(s)),
+                fmt(
+                    np.mean([x["optimum"]["fmu_replay"]["wk_rms_driver"] for x in s]), 4
+                ),
+                fmt(
+                    np.mean(
+                        [x["best_constant"]["metrics"]["wk_rms_driver"] for x in s]
+                    ),
+                    4,
+                ),
+                fmt(np.mean([x["best_constant"]["current"] for x in s]), 2),
+            ]
+        )
+    doc.table(
+        ["road", "seeds", "optimum W_k [m/s²]", "best constant W_k [m/s²]", "at [A]"],
+        rows,
+    )
+    _shares(doc, by_road)
+
+
+def window_study(doc: Doc, inp: Inputs) -> None:
+    """Longer windows (more kept) on the same road and seed: the edges' effect."""
+    _, by_study, _ = _runs(inp)
+    long = by_study.get("long")
+    if not long:
+        raise Unavailable("no longer-window optimum run (the matrix's `long` study)")
+    rows = []
+    for road_name, runs in sorted(long.items()):
+        for x in runs:
+            seed = x["road"]["seed"]
+            same = [
+                n
+                for n in by_study.get("", {}).get(road_name, [])
+                if n["road"]["seed"] == seed
+            ]
+            if not same:
+                raise Unavailable(f"no nominal optimum on {road_name} seed {seed}")
+            nominal, key = same[0], x["objective"]
+            a = nominal["optimum"]["fmu_replay"][key]
+            b = x["optimum"]["fmu_replay"][key]
+            rows.append(
+                [
+                    f"{road_name} seed {seed}",
+                    f"{nominal['settings']['window_s']:g} / {nominal['settings']['keep_s']:g}",
+                    fmt(a, 4),
+                    f"{x['settings']['window_s']:g} / {x['settings']['keep_s']:g}",
+                    fmt(b, 4),
+                    f"{100 * (b / a - 1):+.2f} %",
+                ]
+            )
+    doc.para(
+        "Window edges: each window looks only its own length ahead, so its last seconds are "
+        "optimised as if the ride ended there; only the first part is kept and the next "
+        "window overlaps the rest. The same road solved with longer windows (and more kept) "
+        "gives nearly the same optimum when the edges do not matter:"
+    )
+    doc.table(
+        [
+            "road",
+            "window / kept [s]",
+            "optimum",
+            "longer window / kept [s]",
+            "optimum",
+            "change",
+        ],
+        rows,
     )
 
 
 def optimum_section(doc: Doc, inp: Inputs) -> None:
     doc.heading(2, "The semi-active optimum (the physical limit)")
     part(doc, inp, gap_table)
+    part(doc, inp, wk_table)
+    part(doc, inp, window_study)
