@@ -79,6 +79,11 @@ fn main() {
         naive / t_fit / 1e9,
         naive / 1e6
     );
+    // Baseline: AᵀA alone by a dense product (the SYRK-shaped line above), before any solve.
+    println!(
+        "speed-up of the whole structured evaluation over that dense AᵀA alone: {:.2}× (lower bound)",
+        syrk.0 / t_fit
+    );
 
     // Hybrid epochs.
     let epochs = if quick { 10 } else { 50 };
