@@ -11,7 +11,7 @@ from conftest import REPO
 from mrseat import table2_cluster
 from mrseat.report.document import Doc
 from mrseat.report.inputs import Inputs
-from mrseat.report.table2 import distributed
+from mrseat.report.table2 import distributed, paper_scale
 
 
 @pytest.fixture(scope="module")
@@ -55,3 +55,16 @@ def test_a_failed_run_is_recorded_the_others_are_combined(tmp_path, export_progr
     assert sorted(doc.missing) == [
         f"Table 2: csa run {k} failed: {status[('csa', k)]['error']}" for k in (0, 1)
     ]
+    # The same output as the report's paper-scale part, beside other main-job models.
+    doc = Doc("t")
+    paper_scale(
+        doc, Inputs(tmp_path / "none", tmp_path, tmp_path, tmp_path, paper_scale=out)
+    )
+    text = doc.markdown()
+    assert "Table 2 at the paper's protocol (dask)" in text
+    assert "population × iterations = 2 × 2" in text and "1 worker(s)" in text
+    assert "| ANFIS | 2 |" in text, text
+    assert any("csa run 0 failed" in m for m in doc.missing)
+    doc = Doc("t")
+    paper_scale(doc, Inputs(out, tmp_path, tmp_path, tmp_path))
+    assert "Not run by this job" in doc.markdown() and not doc.missing

@@ -63,11 +63,13 @@ def write_report(
     noisy_models: Sequence[str | Path] = (),
     ssp: str | Path = "validation/out/ssp",
     optimum: str | Path | None = None,
+    paper_scale: str | Path | None = None,
 ) -> tuple[Path, Path]:
     """Build the report and write ``report.md`` and ``report.html`` (and the figures)
     into ``out``; returns the two paths. ``robustness``: the robustness sweep's output;
     ``ssp``: `python -m mrseat.ssp_engines`' output; ``optimum``: `python -m
-    mrseat.optimum.matrix`' output."""
+    mrseat.optimum.matrix`' output; ``paper_scale``: `python -m mrseat.table2_cluster`'
+    output at the paper's protocol."""
     inp = Inputs(
         Path(models),
         Path(damper),
@@ -77,6 +79,7 @@ def write_report(
         tuple(Path(d) for d in noisy_models),
         Path(ssp),
         None if optimum is None else Path(optimum),
+        None if paper_scale is None else Path(paper_scale),
     )
     md, page, _ = _write(inp)
     return md, page
@@ -126,6 +129,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         metavar="DIR",
         help="semi-active optimum output (`python -m mrseat.optimum.matrix`)",
     )
+    parser.add_argument(
+        "--paper-scale",
+        metavar="DIR",
+        help="Table 2 at the paper's protocol (`python -m mrseat.table2_cluster`)",
+    )
     args = parser.parse_args(argv)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
@@ -139,6 +147,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         tuple(Path(d) for d in args.noisy_models),
         Path(args.ssp),
         None if args.optimum is None else Path(args.optimum),
+        None if args.paper_scale is None else Path(args.paper_scale),
     )
     try:
         md, page, missing = _write(inp)

@@ -23,6 +23,7 @@ class Inputs:
     noisy_models: tuple[Path, ...] = ()  # `export train --force-noise` outputs
     ssp: Path = Path("validation/out/ssp")
     optimum: Path | None = None  # `python -m mrseat.optimum.matrix` output, if run
+    paper_scale: Path | None = None  # `mrseat.table2_cluster` at the paper's protocol
     _cache: dict = field(default_factory=dict)
 
     def _load(self, key: str, fn: Callable[[], object]) -> object:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -297,8 +298,9 @@ def distributed(doc: Doc, inp: Inputs) -> None:
     path = inp.models / "cluster.json"
     if not path.is_file():
         doc.para(
-            "These models were trained in one process (`export train`); the dask protocol "
-            "(`validation/run --paper-scale`) writes `cluster.json` beside them."
+            "These models were trained in one process (`export train`); "
+            "`python -m mrseat.table2_cluster` runs the protocol on dask and writes "
+            "`cluster.json` beside its models."
         )
         return
     c = read_json(path)
@@ -331,6 +333,22 @@ def distributed(doc: Doc, inp: Inputs) -> None:
         )
 
 
+def paper_scale(doc: Doc, inp: Inputs) -> None:
+    """The paper's protocol (N = 50, K = 500, 20 runs per trainer) on dask, when the main
+    job's models were trained at a smaller budget (`validation/run --paper-scale`)."""
+    doc.heading(2, "Table 2 at the paper's protocol (dask)")
+    if inp.paper_scale is None:
+        doc.para(
+            "Not run by this job: `validation/run --paper-scale` adds the paper's protocol "
+            "(every training run a dask task) beside the main job's models."
+        )
+        return
+    # The same parts as the main table, on the paper-scale models.
+    scaled = replace(inp, models=inp.paper_scale, _cache={})
+    for fn in (budget, distributed, table, runs):
+        part(doc, scaled, fn)
+
+
 def table2_section(doc: Doc, inp: Inputs) -> None:
     doc.heading(1, "Table 2: inverse-model prediction error (ours beside the paper's)")
     for fn in (
@@ -344,3 +362,4 @@ def table2_section(doc: Doc, inp: Inputs) -> None:
         monotonicity,
     ):
         part(doc, inp, fn)
+    paper_scale(doc, inp)
