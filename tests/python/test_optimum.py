@@ -210,6 +210,25 @@ def test_matrix_marks_a_failed_run_completes_the_others_and_the_report_says_so(
         matrix.main(args + ["--only", "v2_shock_s0"])  # not in this matrix
 
 
+def test_an_interrupted_matrix_keeps_the_finished_runs_and_names_the_rest(
+    tmp_path, monkeypatch
+):
+    from mrseat.optimum import matrix
+
+    def solve(run, dist, out, size):
+        if run.seed == 1:
+            raise KeyboardInterrupt
+        return {"name": run.name, "road": run.road, "status": "ok", "summary": "x"}
+
+    monkeypatch.setattr(matrix, "_solve", solve)
+    args = ["--out", str(tmp_path), "--roads", "v1_random", "--seeds", "0", "1"]
+    with pytest.raises(KeyboardInterrupt):
+        matrix.main([*args, "--jobs", "1"])
+    index = json.loads((tmp_path / "optimum.json").read_text())
+    status = {r["name"]: r["status"] for r in index["runs"]}
+    assert status["v1_random_s0"] == "ok" and status["v1_random_s1"] == "pending"
+
+
 def test_matrix_runs_every_road_and_seed_then_the_studies_at_the_first_seed():
     from mrseat.optimum import matrix
 

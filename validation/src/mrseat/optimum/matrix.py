@@ -8,8 +8,10 @@ Writes ``DIR/<run>/`` (each run's ``summary.json``, ``currents.csv`` and ``log.t
 is ``<road>_s<seed>``, with ``_wk`` or ``_long`` for the studies) and ``DIR/optimum.json``:
 every run with its status (``ok`` or ``failed`` with the reason: the solver's message, the
 run's exit code). Every run is attempted; the command exits non-zero when any failed.
-``--only NAME...`` runs just those runs (e.g. the failed ones again) and replaces their entries
-in an existing ``DIR/optimum.json``, keeping the others.
+``optimum.json`` lists every planned run from the start (status ``pending`` until it ends) and
+is rewritten as each ends, so an interrupted matrix keeps what finished. ``--only NAME...`` runs
+just those runs (e.g. the failed ones again) and replaces their entries in an existing
+``DIR/optimum.json``, keeping the others.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import subprocess
 import sys
 import time
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
@@ -163,25 +165,36 @@ def main(argv: Sequence[str] | None = None) -> int:
         kept = [r for r in old["runs"] if r["name"] not in a.only]
     a.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    with ThreadPoolExecutor(a.jobs) as pool:
-        done = list(pool.map(lambda r: _solve(r, a.dist, a.out, size), todo))
-    for r in done:
-        print(f"optimum {r['name']}: {r['status']} {r.get('error', '')}")
-    failed = [r for r in done + kept if r["status"] != "ok"]
     order = {r.name: k for k, r in enumerate(runs(a.seeds))}
-    record = {
-        "quick": a.quick,
-        "jobs": a.jobs,
-        "wall_s": time.perf_counter() - start,  # of this invocation
-        "runs": sorted(done + kept, key=lambda r: order.get(r["name"], len(order))),
-    }
-    if a.only:
-        record["reran"] = sorted(a.only)
-    index.write_text(json.dumps(record, indent=1) + "\n")
+    # Every planned run is in the index from the start ("pending" until it ends), and the index
+    # is rewritten as each run ends: an interrupted matrix keeps what finished and names the rest.
+    records = {r["name"]: r for r in kept}
+    records |= {r.name: asdict(r) | {"name": r.name, "status": "pending"} for r in todo}
+
+    def write_index() -> None:
+        record = {
+            "quick": a.quick,
+            "jobs": a.jobs,
+            "wall_s": time.perf_counter() - start,  # of this invocation
+            "runs": sorted(records.values(), key=lambda r: order[r["name"]]),
+        }
+        if a.only:
+            record["reran"] = sorted(a.only)
+        index.write_text(json.dumps(record, indent=1) + "\n")
+
+    write_index()
+    with ThreadPoolExecutor(a.jobs) as pool:
+        futures = [pool.submit(_solve, r, a.dist, a.out, size) for r in todo]
+        for future in as_completed(futures):
+            r = future.result()
+            records[r["name"]] = r
+            write_index()
+            print(
+                f"optimum {r['name']}: {r['status']} {r.get('error', '')}", flush=True
+            )
+    failed = [r for r in records.values() if r["status"] != "ok"]
     if failed:
-        print(
-            f"optimum: {len(failed)} of {len(done + kept)} runs failed", file=sys.stderr
-        )
+        print(f"optimum: {len(failed)} of {len(records)} runs failed", file=sys.stderr)
         return 1
     return 0
 

@@ -49,8 +49,11 @@ def _shares(doc: Doc, by_road: dict[str, list[dict]]) -> None:
 def gap_table(doc: Doc, inp: Inputs) -> None:
     index, by_study, failed = _runs(inp)
     for r in failed:
-        doc.missing.append(f"optimum run {r['name']} failed: {r['error']}")
-        doc.para(f"**Failed:** {r['name']}: {r['error']}.")
+        why = r.get(
+            "error", "did not finish (status pending: the matrix was interrupted)"
+        )
+        doc.missing.append(f"optimum run {r['name']} failed: {why}")
+        doc.para(f"**Failed:** {r['name']}: {why}.")
     by_road = by_study.get("", {})
     if not by_road:
         raise Unavailable("no optimum run succeeded")
