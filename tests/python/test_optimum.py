@@ -229,6 +229,21 @@ def test_an_interrupted_matrix_keeps_the_finished_runs_and_names_the_rest(
     assert status["v1_random_s0"] == "ok" and status["v1_random_s1"] == "pending"
 
 
+def test_a_run_killed_by_a_signal_says_so(tmp_path, monkeypatch):
+    import subprocess
+
+    from mrseat.optimum import matrix
+
+    def killed(cmd, **kwargs):
+        return subprocess.CompletedProcess(cmd, -9)
+
+    monkeypatch.setattr(matrix.subprocess, "run", killed)
+    run = matrix.runs((0,))[0]
+    record = matrix._solve(run, tmp_path, tmp_path, matrix.QUICK)
+    assert record["status"] == "failed"
+    assert record["error"] == "exit -9: killed by SIGKILL"
+
+
 def test_matrix_runs_every_road_and_seed_then_the_studies_at_the_first_seed():
     from mrseat.optimum import matrix
 

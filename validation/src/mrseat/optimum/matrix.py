@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import subprocess
 import sys
 import time
@@ -124,6 +125,9 @@ def _solve(run: Run, dist: Path, out: Path, size: Size) -> dict:
         "command": cmd[1:],
         "wall_s": time.perf_counter() - start,
     }
+    if code < 0:  # the solver's log says nothing of who stopped it
+        why = f"killed by {signal.Signals(-code).name}"
+        return record | {"status": "failed", "error": f"exit {code}: {why}"}
     if code != 0:
         lines = (folder / "log.txt").read_text(encoding="utf-8").strip().splitlines()
         ours = [
