@@ -46,6 +46,30 @@ def _shares(doc: Doc, by_road: dict[str, list[dict]]) -> None:
     )
 
 
+def _smoothing(by_road: dict[str, list[dict]]) -> str:
+    """What the smoothing of ``|·|`` did to these runs' windows, in a sentence."""
+    worst, short, windows = 0.0, 0, 0
+    for x in (x for s in by_road.values() for x in s):
+        widths = [w["eps_reached"] for w in x["windows"]]
+        short += sum(wd > min(x["settings"]["eps_continuation_mm_s"]) for wd in widths)
+        windows += len(widths)
+        worst = max(
+            worst,
+            *(
+                e["nrms"]
+                for e in x["smoothing_force_nrms"]
+                if e["eps_mm_s"] == max(widths)
+            ),
+        )
+    return (
+        "The smoothing of the damper's non-smooth terms, at the narrowest width each "
+        f"window's continuation reached, changes the forward force by at most "
+        f"{100 * worst:.2g} % (normalised rms, on the damper test of docs/equations.md at "
+        f"0, 1.5 and 3 A); {short} of {windows} windows kept a wider width than the "
+        "continuation's last because IPOPT did not converge at the narrower one."
+    )
+
+
 def gap_table(doc: Doc, inp: Inputs) -> None:
     index, by_study, failed = _runs(inp)
     for r in failed:
@@ -72,7 +96,7 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
         + (" (**CI size**)." if index.get("quick") else ".")
     )
     rows = []
-    worst_claim, worst_smooth, short, windows = 0.0, 0.0, 0, 0
+    worst_claim = 0.0
     for road_name in sorted(by_road):
         s = by_road[road_name]
         rows.append(
@@ -86,20 +110,6 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
             ]
         )
         worst_claim = max(worst_claim, *(abs(x["optimum"]["fmu_vs_claim"]) for x in s))
-        for x in s:
-            widths = [w["eps_reached"] for w in x["windows"]]
-            short += sum(
-                wd > min(x["settings"]["eps_continuation_mm_s"]) for wd in widths
-            )
-            windows += len(widths)
-            worst_smooth = max(
-                worst_smooth,
-                *(
-                    e["nrms"]
-                    for e in x["smoothing_force_nrms"]
-                    if e["eps_mm_s"] == max(widths)
-                ),
-            )
     doc.table(
         [
             "road",
@@ -115,12 +125,8 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
     doc.para(
         f"Checks (each run exits non-zero otherwise): the FMU replay gives the cost the NLP "
         f"claims within 1 % (largest difference {100 * worst_claim:.2f} %), and the optimum is "
-        "at or below the best constant current and every controller on its road. The "
-        "smoothing of the damper's non-smooth terms, at the narrowest width each window's "
-        f"continuation reached, changes the forward force by at most {100 * worst_smooth:.2g} "
-        "% (normalised rms, on the damper test of docs/equations.md at 0, 1.5 and 3 A); "
-        f"{short} of {windows} windows kept a wider width than the continuation's last "
-        "because IPOPT did not converge at the narrower one."
+        "at or below the best constant current and every controller on its road. "
+        + _smoothing(by_road)
     )
 
 
@@ -158,6 +164,7 @@ def wk_table(doc: Doc, inp: Inputs) -> None:
         rows,
     )
     _shares(doc, by_road)
+    doc.para(_smoothing(by_road))
 
 
 def window_study(doc: Doc, inp: Inputs) -> None:
