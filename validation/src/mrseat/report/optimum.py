@@ -3,6 +3,8 @@ every controller's share of the gap best constant current → optimum."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .document import Doc, fmt, part
@@ -10,9 +12,16 @@ from .inputs import Inputs
 from .reading import Unavailable, read_json
 
 
-def _runs(inp: Inputs) -> tuple[dict, dict[str, dict[str, list[dict]]], list[dict]]:
-    """optimum.json, the ok runs' summaries by study ("" nominal, "wk", "long") and road,
-    and the failed runs."""
+@dataclass(frozen=True)
+class Runs:
+    index: dict  # optimum.json
+    by_study: dict[str, dict[str, list[dict]]]  # ok runs' summaries by study and road
+    failed: list[dict]  # the index's entries of the runs that are not ok
+
+
+def _runs(inp: Inputs) -> Runs:
+    """optimum.json and the summaries it names, read once for the section; studies are
+    "" (nominal), "wk" and "long"."""
     if inp.optimum is None:
         raise Unavailable(
             "no optimum given (`python -m mrseat.report --optimum DIR`, the output of "
@@ -29,7 +38,7 @@ def _runs(inp: Inputs) -> tuple[dict, dict[str, dict[str, list[dict]]], list[dic
             continue
         summary = read_json(inp.optimum / r["summary"])
         by_study.setdefault(r["study"], {}).setdefault(r["road"], []).append(summary)
-    return index, by_study, failed
+    return Runs(index, by_study, failed)
 
 
 def _shares(doc: Doc, by_road: dict[str, list[dict]]) -> None:
@@ -70,15 +79,17 @@ def _smoothing(by_road: dict[str, list[dict]]) -> str:
     )
 
 
-def gap_table(doc: Doc, inp: Inputs) -> None:
-    index, by_study, failed = _runs(inp)
-    for r in failed:
-        why = r.get(
-            "error", "did not finish (status pending: the matrix was interrupted)"
+def gap_table(doc: Doc, runs: Runs) -> None:
+    index = runs.index
+    for r in runs.failed:
+        why = (
+            r["error"]
+            if r["status"] == "failed"
+            else f"did not finish (status {r['status']}: the matrix was interrupted)"
         )
         doc.missing.append(f"optimum run {r['name']} failed: {why}")
         doc.para(f"**Failed:** {r['name']}: {why}.")
-    by_road = by_study.get("", {})
+    by_road = runs.by_study.get("", {})
     if not by_road:
         raise Unavailable("no optimum run succeeded")
     first = next(iter(by_road.values()))[0]
@@ -130,9 +141,9 @@ def gap_table(doc: Doc, inp: Inputs) -> None:
     )
 
 
-def wk_table(doc: Doc, inp: Inputs) -> None:
+def wk_table(doc: Doc, runs: Runs) -> None:
     """The W_k-weighted objective (ISO 2631-1), first seed of every road."""
-    by_road = _runs(inp)[1].get("wk")
+    by_road = runs.by_study.get("wk")
     if not by_road:
         raise Unavailable("no W_k-weighted optimum run (the matrix's `wk` study)")
     doc.para(
@@ -167,15 +178,15 @@ def wk_table(doc: Doc, inp: Inputs) -> None:
     doc.para(_smoothing(by_road))
 
 
-def window_study(doc: Doc, inp: Inputs) -> None:
+def window_study(doc: Doc, runs: Runs) -> None:
     """Longer windows (more kept) on the same road and seed: the edges' effect."""
-    _, by_study, _ = _runs(inp)
+    by_study = runs.by_study
     long = by_study.get("long")
     if not long:
         raise Unavailable("no longer-window optimum run (the matrix's `long` study)")
     rows = []
-    for road_name, runs in sorted(long.items()):
-        for x in runs:
+    for road_name, long_runs in sorted(long.items()):
+        for x in long_runs:
             seed = x["road"]["seed"]
             same = [
                 n
@@ -218,6 +229,10 @@ def window_study(doc: Doc, inp: Inputs) -> None:
 
 def optimum_section(doc: Doc, inp: Inputs) -> None:
     doc.heading(2, "The semi-active optimum (the physical limit)")
-    part(doc, inp, gap_table)
-    part(doc, inp, wk_table)
-    part(doc, inp, window_study)
+    try:
+        runs = _runs(inp)
+    except Unavailable as e:
+        doc.unavailable(str(e))
+        return
+    for fn in (gap_table, wk_table, window_study):
+        part(doc, inp, lambda d, _, fn=fn: fn(d, runs))
