@@ -229,6 +229,21 @@ def test_an_interrupted_matrix_keeps_the_finished_runs_and_names_the_rest(
     assert status["v1_random_s0"] == "ok" and status["v1_random_s1"] == "pending"
 
 
+def test_only_keeps_runs_of_other_seeds(tmp_path, monkeypatch):
+    from mrseat.optimum import matrix
+
+    def solve(run, dist, out, size):
+        return {"name": run.name, "road": run.road, "status": "ok", "summary": "x"}
+
+    monkeypatch.setattr(matrix, "_solve", solve)
+    args = ["--out", str(tmp_path), "--roads", "v1_random"]
+    assert matrix.main([*args, "--seeds", "0", "1"]) == 0
+    first = json.loads((tmp_path / "optimum.json").read_text())["runs"]
+    assert matrix.main([*args, "--seeds", "0", "--only", "v1_random_s0"]) == 0
+    again = json.loads((tmp_path / "optimum.json").read_text())["runs"]
+    assert sorted(r["name"] for r in again) == sorted(r["name"] for r in first)
+
+
 def test_a_run_killed_by_a_signal_says_so(tmp_path, monkeypatch):
     import subprocess
 

@@ -180,7 +180,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             "quick": a.quick,
             "jobs": a.jobs,
             "wall_s": time.perf_counter() - start,  # of this invocation
-            "runs": sorted(records.values(), key=lambda r: order[r["name"]]),
+            # Kept runs this matrix does not plan (other --seeds) go last.
+            "runs": sorted(
+                records.values(), key=lambda r: order.get(r["name"], len(order))
+            ),
         }
         if a.only:
             record["reran"] = sorted(a.only)
