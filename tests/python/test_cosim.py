@@ -11,22 +11,24 @@ import zipfile
 
 import numpy as np
 import pytest
-from mrseat import catalogue, cosim, interface, roads, sensors
+from mrseat import catalogue, cosim, fmu_slaves, interface, roads, sensors
 from mrseat.seat_model import SeatModel, SeatParams, continuous_matrices
 
 
 @pytest.fixture(scope="module")
 def damper_image(damper_fmu_path):
-    return cosim.load_fmu(damper_fmu_path)
+    return fmu_slaves.load_fmu(damper_fmu_path)
 
 
 def _road(speed, duration, fs, seed):
     profile = roads.road_profile("D", speed, duration, fs, seed)
-    return cosim.RoadSamples(profile.t, profile.z0)
+    return interface.RoadSamples(profile.t, profile.z0)
 
 
 def _run(image, road, duration, current, **kw):
-    return cosim.simulate(road, duration, cosim.FmuDamper(image), current=current, **kw)
+    return cosim.simulate(
+        road, duration, fmu_slaves.FmuDamper(image), current=current, **kw
+    )
 
 
 def test_convergence_1ms_against_0_1ms(damper_image):
@@ -55,7 +57,9 @@ def test_fmu_loop_matches_the_python_reference_damper(damper_image):
     duration, h = 4.0, 1e-3
     road = _road(1.0, duration, 1000.0, seed=5)
     current = _square_current(round(duration / h), h)
-    fmu = cosim.simulate(road, duration, cosim.FmuDamper(damper_image), current=current)
+    fmu = cosim.simulate(
+        road, duration, fmu_slaves.FmuDamper(damper_image), current=current
+    )
     ref = cosim.simulate(road, duration, cosim.ReferenceDamper(), current=current)
     a, b = fmu.evaluate(1.0), ref.evaluate(1.0)
     assert abs(a["rms_driver_acc"] / b["rms_driver_acc"] - 1.0) < 0.01
@@ -64,7 +68,7 @@ def test_fmu_loop_matches_the_python_reference_damper(damper_image):
 
 
 def _check_bounded(table, i_max):
-    for column in cosim.COLUMNS:
+    for column in interface.COLUMNS:
         values = table[column]
         if column in ("force_demand", "disturbance_estimate", "force_command"):
             continue
@@ -85,15 +89,15 @@ def test_constant_current_run_without_controller(damper_image, tmp_path):
     assert isinstance(m["comfort"], str)
     csv = result.write_csv(tmp_path / "run.csv")
     lines = csv.read_text().splitlines()
-    assert lines[0] == ",".join(cosim.COLUMNS)
+    assert lines[0] == ",".join(interface.COLUMNS)
     assert len(lines) == 1 + 3000
 
 
 def _controller(dist, strategy, **parameters):
-    path = dist / cosim.CONTROLLER_FILE
+    path = dist / interface.CONTROLLER_FILE
     cat = catalogue.read_catalogue(path)
-    return cosim.FmuController(
-        cosim.load_fmu(path), cat.start_values(strategy, parameters)
+    return fmu_slaves.FmuController(
+        fmu_slaves.load_fmu(path), cat.start_values(strategy, parameters)
     )
 
 
@@ -101,14 +105,16 @@ def test_closed_loop_every_strategy(controller_dist, damper_image):
     names = [
         i.name
         for i in catalogue.read_catalogue(
-            controller_dist / cosim.CONTROLLER_FILE
+            controller_dist / interface.CONTROLLER_FILE
         ).strategies
     ]
     assert names
     road = _road(1.0, 3.0, 1000.0, seed=4)
     for strategy in names:
         controller = _controller(controller_dist, strategy)
-        result = cosim.simulate(road, 3.0, cosim.FmuDamper(damper_image), controller)
+        result = cosim.simulate(
+            road, 3.0, fmu_slaves.FmuDamper(damper_image), controller
+        )
         _check_bounded(result.table, 3.0)
         assert np.all(np.isfinite(result.table["force_demand"])), strategy
         assert math.isfinite(result.evaluate(1.0)["rms_driver_acc"]), strategy
@@ -124,7 +130,7 @@ def test_passive_strategies_match_the_masters_constant_current(
     # through the controller must reproduce the master's own constant-current run exactly.
     road = _road(1.0, 3.0, 1000.0, seed=6)
     controller = _controller(controller_dist, strategy, i_passive=current)
-    via_fmu = cosim.simulate(road, 3.0, cosim.FmuDamper(damper_image), controller)
+    via_fmu = cosim.simulate(road, 3.0, fmu_slaves.FmuDamper(damper_image), controller)
     direct = _run(damper_image, road, 3.0, current=current)
     np.testing.assert_array_equal(via_fmu.table["current"], current)
     for column in ("z_b", "z_s", "z_c", "force", "driver_acceleration"):
@@ -169,15 +175,15 @@ def test_plant_follows_seat_model_with_the_recorded_force(damper_image):
 
 
 def test_missing_and_broken_fmus_are_reported(tmp_path, damper_fmu_path):
-    with pytest.raises(cosim.MissingFmuError, match="MRDamper.fmu not found"):
-        cosim.find_fmus(tmp_path)
-    (tmp_path / cosim.DAMPER_FILE).write_bytes(damper_fmu_path.read_bytes())
-    damper, controller = cosim.find_fmus(tmp_path)
-    assert controller is None and damper.name == cosim.DAMPER_FILE
+    with pytest.raises(fmu_slaves.MissingFmuError, match="MRDamper.fmu not found"):
+        fmu_slaves.find_fmus(tmp_path)
+    (tmp_path / interface.DAMPER_FILE).write_bytes(damper_fmu_path.read_bytes())
+    damper, controller = fmu_slaves.find_fmus(tmp_path)
+    assert controller is None and damper.name == interface.DAMPER_FILE
     broken = tmp_path / "broken.fmu"
     broken.write_text("not a zip")
-    with pytest.raises(cosim.FmuLoadError, match="cannot read FMU .*broken.fmu"):
-        cosim.load_fmu(broken)
+    with pytest.raises(fmu_slaves.FmuLoadError, match="cannot read FMU .*broken.fmu"):
+        fmu_slaves.load_fmu(broken)
     no_binary = tmp_path / "nobinary.fmu"
     with (
         zipfile.ZipFile(damper_fmu_path) as src,
@@ -186,18 +192,18 @@ def test_missing_and_broken_fmus_are_reported(tmp_path, damper_fmu_path):
         for item in src.infolist():
             if not item.filename.startswith("binaries/"):
                 dst.writestr(item, src.read(item))
-    with pytest.raises(cosim.FmuLoadError, match="no binary for this platform"):
-        cosim.load_fmu(no_binary)
+    with pytest.raises(fmu_slaves.FmuLoadError, match="no binary for this platform"):
+        fmu_slaves.load_fmu(no_binary)
 
 
 def test_bad_damper_parameters_name_the_variable(damper_image):
     road = _road(1.0, 1.0, 1000.0, seed=0)
-    with pytest.raises(cosim.FmuLoadError, match="no variable 'bogus'"):
-        cosim.FmuDamper(damper_image, {"bogus": 1.0})
-    with pytest.raises(cosim.FmuLoadError, match="tau = -1.0 failed.*minimum"):
-        cosim.FmuDamper(damper_image, {"tau": -1.0})
-    with pytest.raises(cosim.FmuLoadError, match="ExitInitializationMode.*alpha"):
-        cosim.simulate(road, 1.0, cosim.FmuDamper(damper_image, {"I_max": 5.0}))
+    with pytest.raises(fmu_slaves.FmuLoadError, match="no variable 'bogus'"):
+        fmu_slaves.FmuDamper(damper_image, {"bogus": 1.0})
+    with pytest.raises(fmu_slaves.FmuLoadError, match="tau = -1.0 failed.*minimum"):
+        fmu_slaves.FmuDamper(damper_image, {"tau": -1.0})
+    with pytest.raises(fmu_slaves.FmuLoadError, match="ExitInitializationMode.*alpha"):
+        cosim.simulate(road, 1.0, fmu_slaves.FmuDamper(damper_image, {"I_max": 5.0}))
 
 
 def test_error_mid_run_names_step_and_time(damper_image):
@@ -205,7 +211,7 @@ def test_error_mid_run_names_step_and_time(damper_image):
     # oscillates until the damper's error control gives up.
     h = 0.02
     road = _road(2.0, 4.0, 1000.0, seed=3)
-    with pytest.raises(cosim.CosimError) as caught:
+    with pytest.raises(fmu_slaves.CosimError) as caught:
         _run(damper_image, road, 4.0, current=3.0, step=h)
     e = caught.value
     assert 0 < e.step < round(4.0 / h)
@@ -229,7 +235,7 @@ def test_bad_run_arguments(damper_image, kwargs, message):
     args = {"duration": 1.0, "current": 1.0} | kwargs
     with pytest.raises(ValueError, match=message):
         cosim.simulate(
-            road, args.pop("duration"), cosim.FmuDamper(damper_image), **args
+            road, args.pop("duration"), fmu_slaves.FmuDamper(damper_image), **args
         )
 
 
@@ -266,7 +272,7 @@ def test_noise_reaches_the_controller_only(controller_dist, damper_image):
             cosim.simulate(
                 road,
                 2.0,
-                cosim.FmuDamper(damper_image),
+                fmu_slaves.FmuDamper(damper_image),
                 _controller(controller_dist, strategy),
                 noise=n,
             ).table["driver_acceleration"]

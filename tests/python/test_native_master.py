@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 from conftest import REPO
-from mrseat import cosim, interface, roads
+from mrseat import cosim, fmu_slaves, interface, roads
 
 DURATION = 3.0  # s
 
@@ -37,11 +37,13 @@ def native(dist, road_file, out, args):
 def fmpy_run(dist, road_file, strategy, current, damper_params):
     data = np.loadtxt(road_file, delimiter=",", skiprows=1)
     road = interface.RoadSamples(data[:, 0], data[:, 1])
-    damper = cosim.FmuDamper(cosim.load_fmu(dist / "MRDamper.fmu"), damper_params)
+    damper = fmu_slaves.FmuDamper(
+        fmu_slaves.load_fmu(dist / "MRDamper.fmu"), damper_params
+    )
     controller = None
     if strategy is not None:
-        image = cosim.load_fmu(dist / "SeatController.fmu")
-        controller = cosim.FmuController(image, {"strategy": strategy})
+        image = fmu_slaves.load_fmu(dist / "SeatController.fmu")
+        controller = fmu_slaves.FmuController(image, {"strategy": strategy})
     return cosim.simulate(road, DURATION, damper, controller, current=current)
 
 

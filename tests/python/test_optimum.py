@@ -7,7 +7,7 @@ import json
 
 import numpy as np
 import pytest
-from mrseat import bouc_wen_ref, catalogue, cosim, interface, roads, scenarios
+from mrseat import bouc_wen_ref, catalogue, fmu_slaves, interface, roads, scenarios
 from mrseat.optimum import __main__ as cli
 from mrseat.optimum import baselines, smoothing
 from mrseat.optimum.model import MM, ROAD_STEP
@@ -22,9 +22,9 @@ CI = {"hold": 0.02, "eps": (1.0,), "jit": False}
 @pytest.fixture(scope="module")
 def controller_fmu_path(dist_dir):
     """`SeatController.fmu` (skyhook); a missing file fails: the comparison needs it."""
-    path = dist_dir / cosim.CONTROLLER_FILE
+    path = dist_dir / interface.CONTROLLER_FILE
     if not path.is_file():
-        pytest.fail(f"{path} is missing: {cosim.BUILD_HINT}", pytrace=False)
+        pytest.fail(f"{path} is missing: {fmu_slaves.BUILD_HINT}", pytrace=False)
     return path
 
 
@@ -160,7 +160,9 @@ def test_cli_writes_the_schedule_and_the_metrics(
     assert opt <= summary["best_constant"]["metrics"]["rms_driver_acc"]
     assert set(summary["controllers"]) == {
         s.name
-        for s in catalogue.read_catalogue(dist_dir / cosim.CONTROLLER_FILE).strategies
+        for s in catalogue.read_catalogue(
+            dist_dir / interface.CONTROLLER_FILE
+        ).strategies
     }
     for name, metrics in summary["controllers"].items():
         assert opt <= metrics["rms_driver_acc"], name

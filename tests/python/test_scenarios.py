@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from mrseat import catalogue, cosim, roads, scenarios, sweep
+from mrseat import catalogue, interface, roads, scenarios, sweep
 from mrseat.scenarios import (
     PASSIVE_CURRENTS,
     Scenario,
@@ -250,7 +250,7 @@ def test_best_passive_picks_the_lowest_mean_over_seeds():
 
 
 def test_run_scenario_records_a_broken_fmu(tmp_path):
-    broken = tmp_path / cosim.DAMPER_FILE
+    broken = tmp_path / interface.DAMPER_FILE
     broken.write_text("not an FMU")
     record = sweep.run_scenario(
         Scenario(**(BASE | {"duration": 2.0, "drop_first": 0.5})), broken, None
@@ -262,7 +262,9 @@ def test_run_scenario_records_a_broken_fmu(tmp_path):
 def test_sweep_isolates_failures(tmp_path, damper_fmu_path):
     dist = tmp_path / "dist"
     dist.mkdir()
-    shutil.copy(damper_fmu_path, dist / cosim.DAMPER_FILE)  # no SeatController.fmu here
+    shutil.copy(
+        damper_fmu_path, dist / interface.DAMPER_FILE
+    )  # no SeatController.fmu here
     short = {"speed": 2.0, "seed": 3, "duration": 2.0, "drop_first": 0.5}
     scenarios = [
         Scenario(name="good", current=1.0, **short),
@@ -455,7 +457,7 @@ def test_noisy_variants_tell_the_controller_the_noise_the_master_adds(dist_dir):
     (`sensors.filter_variances`), and those are the variances of the noise drawn."""
     from mrseat import interface, sensors
 
-    cat = catalogue.read_catalogue(dist_dir / cosim.CONTROLLER_FILE)
+    cat = catalogue.read_catalogue(dist_dir / interface.CONTROLLER_FILE)
     told = sensors.filter_variances(interface.DEFAULT_STEP)
     noisy = [
         v

@@ -19,7 +19,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[3]
 
-from mrseat import cosim, interface, roads
+from mrseat import cosim, fmu_slaves, interface, roads
 
 
 def main() -> None:
@@ -40,9 +40,9 @@ def main() -> None:
         )
         data = np.loadtxt(road_file, delimiter=",", skiprows=1)
         road = interface.RoadSamples(data[:, 0], data[:, 1])
-        damper = cosim.FmuDamper(cosim.load_fmu(dist / "MRDamper.fmu"))
-        controller = cosim.FmuController(
-            cosim.load_fmu(dist / "SeatController.fmu"), {"strategy": a.strategy}
+        damper = fmu_slaves.FmuDamper(fmu_slaves.load_fmu(dist / "MRDamper.fmu"))
+        controller = fmu_slaves.FmuController(
+            fmu_slaves.load_fmu(dist / "SeatController.fmu"), {"strategy": a.strategy}
         )
         start, cpu_start = time.perf_counter(), time.thread_time()
         reference = cosim.simulate(road, a.duration, damper, controller)

@@ -155,11 +155,11 @@ def run_libcosim(ssp: str | Path, stop_time: float, step: float) -> Run:
 
 def run_master(dist: str | Path, stop_time: float, step: float) -> Run:
     """The nominal scenario through the Table 4 pipeline (Python plant and road)."""
-    from mrseat import catalogue, cosim, sweep
+    from mrseat import catalogue, interface, sweep
     from mrseat.scenarios import Scenario
 
     dist = Path(dist)
-    controller = catalogue.read_catalogue(dist / cosim.CONTROLLER_FILE)
+    controller = catalogue.read_catalogue(dist / interface.CONTROLLER_FILE)
     default = controller.parameter(catalogue.STRATEGY)
     scenario = Scenario(
         name="nominal",
@@ -171,7 +171,7 @@ def run_master(dist: str | Path, stop_time: float, step: float) -> Run:
         drop_first=0.0,  # `Run.rms` drops the start
     )
     result = sweep.simulate_scenario(
-        scenario, dist / "MRDamper.fmu", dist / cosim.CONTROLLER_FILE
+        scenario, dist / "MRDamper.fmu", dist / interface.CONTROLLER_FILE
     )
     table = result.table
     drop = min(DROP_FIRST, 0.5 * stop_time)

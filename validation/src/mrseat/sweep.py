@@ -44,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import catalogue, cluster, cosim, interface
+from mrseat import catalogue, cluster, cosim, fmu_slaves, interface
 from mrseat.scenarios import (
     Control,
     Road,
@@ -95,27 +95,27 @@ def simulate_scenario(
     scenario: Scenario,
     damper_fmu: str | Path,
     controller_fmu: str | Path | None = None,
-    timer: cosim.CallTimer | None = None,
+    timer: fmu_slaves.CallTimer | None = None,
 ) -> cosim.CosimResult:
     """One scenario through `cosim.simulate` with fresh FMU instances (metrics not yet
     evaluated). ``controller_fmu`` is needed by a strategy scenario only."""
-    damper_image = cosim.load_fmu(damper_fmu)
+    damper_image = fmu_slaves.load_fmu(damper_fmu)
     controller_image = None
     if scenario.uses_controller:
         if controller_fmu is None:
-            raise cosim.MissingFmuError(
-                f"strategy {scenario.strategy} needs {cosim.CONTROLLER_FILE}"
+            raise fmu_slaves.MissingFmuError(
+                f"strategy {scenario.strategy} needs {interface.CONTROLLER_FILE}"
             )
-        controller_image = cosim.load_fmu(controller_fmu)
+        controller_image = fmu_slaves.load_fmu(controller_fmu)
     road = scenario.samples()
-    damper = cosim.FmuDamper(damper_image, dict(scenario.damper), timer)
+    damper = fmu_slaves.FmuDamper(damper_image, dict(scenario.damper), timer)
     controller = None
     if controller_image is not None:
         try:
             cat = catalogue.from_model_description(
                 controller_image.model_description, str(controller_image.path)
             )
-            controller = cosim.FmuController(
+            controller = fmu_slaves.FmuController(
                 controller_image,
                 cat.start_values(scenario.strategy, scenario.controller),
                 timer,
@@ -162,7 +162,7 @@ def run_scenario(
             scenario,
             "skipped",
             error=f"{where}: strategy {scenario.strategy} needs "
-            f"{cosim.CONTROLLER_FILE}, which is not in the FMU directory",
+            f"{interface.CONTROLLER_FILE}, which is not in the FMU directory",
         )
     try:
         result = simulate_scenario(scenario, damper_fmu, controller_fmu)
@@ -231,7 +231,7 @@ def run_sweep(
 
     check_unique(scenarios)
     names = [s.name for s in scenarios]
-    damper_path, controller_path = cosim.find_fmus(dist)
+    damper_path, controller_path = fmu_slaves.find_fmus(dist)
     damper = cluster.ShippedFile.read(damper_path)
     controller = cluster.ShippedFile.read(controller_path) if controller_path else None
     check_scenarios(
@@ -487,13 +487,13 @@ def benchmark(scenario: Scenario, dist: str | Path) -> dict[str, object]:
     simulated second) and with timers around every FMI call (the share of the wall time
     spent inside the FMUs; the rest is Python: the plant, the loop, the ctypes marshalling
     outside the calls)."""
-    damper, controller = cosim.find_fmus(dist)
+    damper, controller = fmu_slaves.find_fmus(dist)
     if scenario.uses_controller and controller is None:
-        raise cosim.MissingFmuError(
-            f"{Path(dist) / cosim.CONTROLLER_FILE} not found: {cosim.BUILD_HINT}"
+        raise fmu_slaves.MissingFmuError(
+            f"{Path(dist) / interface.CONTROLLER_FILE} not found: {fmu_slaves.BUILD_HINT}"
         )
     plain = simulate_scenario(scenario, damper, controller).timing
-    timer = cosim.CallTimer()
+    timer = fmu_slaves.CallTimer()
     profiled = simulate_scenario(scenario, damper, controller, timer).timing
     return {"plain": plain, "profiled": profiled}
 
@@ -502,7 +502,7 @@ def benchmark_scenario(dist: str | Path, quick: bool = False) -> Scenario:
     """The benchmark's scenario: 60 s (quick: 20 s) at 1 m/s, class D, 1 ms, closed loop
     with ADRC + ICSA-ANFIS when `SeatController.fmu` exists, else 1 A
     constant."""
-    has_controller = (Path(dist) / cosim.CONTROLLER_FILE).is_file()
+    has_controller = (Path(dist) / interface.CONTROLLER_FILE).is_file()
     return Scenario(
         name="benchmark",
         speed=1.0,
@@ -516,7 +516,7 @@ def benchmark_scenario(dist: str | Path, quick: bool = False) -> Scenario:
 def _print_benchmark(scenario: Scenario, figures: dict[str, object]) -> None:
     plain, prof = figures["plain"], figures["profiled"]
     control = (
-        f"{cosim.CONTROLLER_FILE} strategy {scenario.strategy} ({scenario.control_label})"
+        f"{interface.CONTROLLER_FILE} strategy {scenario.strategy} ({scenario.control_label})"
         if scenario.uses_controller
         else f"constant {scenario.current:g} A from the master"
     )
@@ -586,8 +586,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.workers is not None and args.workers < 1:
         parser.error("--workers must be >= 1")
     try:
-        cosim.find_fmus(args.dist)
-        damper, controller = cosim.find_fmus(args.dist)
+        fmu_slaves.find_fmus(args.dist)
+        damper, controller = fmu_slaves.find_fmus(args.dist)
         cat = catalogue.read_catalogue(controller) if controller else None
         if args.scenario_file:
             scenarios = load_scenarios(args.scenario_file)
@@ -595,8 +595,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             scenarios = [benchmark_scenario(args.dist, args.quick)]
         elif args.robustness:
             if cat is None:
-                raise cosim.MissingFmuError(
-                    f"--robustness needs {cosim.CONTROLLER_FILE} in {args.dist}"
+                raise fmu_slaves.MissingFmuError(
+                    f"--robustness needs {interface.CONTROLLER_FILE} in {args.dist}"
                 )
             names = [i.name for i in cat.strategies]
             noise = catalogue.noise_variants(cat)
@@ -616,16 +616,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             _print_benchmark(scenarios[0], benchmark(scenarios[0], args.dist))
             return 0
     except (
-        cosim.FmuLoadError,
-        cosim.CosimError,
+        fmu_slaves.FmuLoadError,
+        fmu_slaves.CosimError,
         ScenarioError,
         catalogue.CatalogueError,
     ) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    if not (Path(args.dist) / cosim.CONTROLLER_FILE).is_file():
+    if not (Path(args.dist) / interface.CONTROLLER_FILE).is_file():
         print(
-            f"note: no {cosim.CONTROLLER_FILE} in {args.dist}: the controller scenarios are "
+            f"note: no {interface.CONTROLLER_FILE} in {args.dist}: the controller scenarios are "
             "skipped, the constant-current ones run"
         )
     where = (

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import bouc_wen_ref, catalogue, cosim, metrics, scenarios
+from mrseat import bouc_wen_ref, catalogue, interface, metrics, scenarios
 from mrseat.seat_model import SeatParams
 
 from . import baselines, smoothing
@@ -126,7 +126,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     claimed_signal = span.a_w_nlp if settings.wk else span.acc_nlp
     claimed = _rms_after(claimed_signal, args.drop)
-    strategies = catalogue.read_catalogue(args.dist / cosim.CONTROLLER_FILE).strategies
+    strategies = catalogue.read_catalogue(
+        args.dist / interface.CONTROLLER_FILE
+    ).strategies
     controllers = {
         s.name: baselines.controller_metrics(
             road, args.duration, args.dist, args.drop, s.value

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from scipy import optimize
 
-from mrseat import catalogue, cosim, interface, scenarios
+from mrseat import catalogue, cosim, fmu_slaves, interface, scenarios
 
 REFINE_XATOL = 0.005  # A, tolerance of the best constant current's refinement
 
@@ -23,8 +23,10 @@ def fmu_metrics(
     current: float | Sequence[float],
 ) -> dict[str, object]:
     """`cosim.run_metrics` of a constant current or one current per communication step."""
-    image = cosim.load_fmu(dist / cosim.DAMPER_FILE)
-    result = cosim.simulate(road, duration, cosim.FmuDamper(image), current=current)
+    image = fmu_slaves.load_fmu(dist / interface.DAMPER_FILE)
+    result = cosim.simulate(
+        road, duration, fmu_slaves.FmuDamper(image), current=current
+    )
     return result.evaluate(drop_first)
 
 
@@ -36,9 +38,9 @@ def controller_metrics(
     strategy: int,
 ) -> dict[str, object]:
     """A `SeatController.fmu` strategy (its enumeration code) at the FMU's defaults."""
-    damper = cosim.FmuDamper(cosim.load_fmu(dist / cosim.DAMPER_FILE))
-    controller = cosim.FmuController(
-        cosim.load_fmu(dist / cosim.CONTROLLER_FILE), {"strategy": strategy}
+    damper = fmu_slaves.FmuDamper(fmu_slaves.load_fmu(dist / interface.DAMPER_FILE))
+    controller = fmu_slaves.FmuController(
+        fmu_slaves.load_fmu(dist / interface.CONTROLLER_FILE), {"strategy": strategy}
     )
     result = cosim.simulate(road, duration, damper, controller)
     return result.evaluate(drop_first)
@@ -47,7 +49,7 @@ def controller_metrics(
 def skyhook_metrics(
     road: interface.RoadSamples, duration: float, dist: Path, drop_first: float
 ) -> dict[str, object]:
-    cat = catalogue.read_catalogue(dist / cosim.CONTROLLER_FILE)
+    cat = catalogue.read_catalogue(dist / interface.CONTROLLER_FILE)
     strategy = cat.strategy("skyhook").value
     return controller_metrics(road, duration, dist, drop_first, strategy)
 
