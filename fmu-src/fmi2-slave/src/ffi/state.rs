@@ -18,20 +18,38 @@ pub unsafe fn get_fmu_state(
                 return null_arg(inst, Api::GetFMUstate, "FMUstate");
             }
             let new = inst.save_state();
-            let existing = (*state).cast::<StateBox>();
-            if existing.is_null() {
-                *state = Box::into_raw(Box::new(new)) as sys::fmi2FMUstate;
-            } else if (*existing).magic == LIVE_STATE {
-                *existing = new;
-            } else {
-                return inst.fail(
-                    Status::Error,
-                    "fmi2GetFMUstate: *FMUstate is neither NULL nor a state of this FMU",
-                );
-            }
-            Status::Ok
+            store_state(inst, Api::GetFMUstate, state, new)
         })
     }
+}
+
+/// `new` into `*state`: a new state when it is NULL, in place when it is a live state of this FMU.
+///
+/// # Safety
+/// `state` is non-NULL and writable.
+unsafe fn store_state(
+    inst: &Instance,
+    api: Api,
+    state: *mut sys::fmi2FMUstate,
+    new: StateBox,
+) -> Status {
+    // SAFETY: per the contract; `*state` is NULL or was created by this module unless the host
+    // passes garbage, which the magic catches.
+    let existing = unsafe { *state }.cast::<StateBox>();
+    if existing.is_null() {
+        unsafe { *state = Box::into_raw(Box::new(new)) as sys::fmi2FMUstate };
+    } else if unsafe { (*existing).magic } == LIVE_STATE {
+        unsafe { *existing = new };
+    } else {
+        return inst.fail(
+            Status::Error,
+            &format!(
+                "{}: *FMUstate is neither NULL nor a state of this FMU",
+                api.name()
+            ),
+        );
+    }
+    Status::Ok
 }
 
 /// A live state behind `s`, or a logged error.
@@ -176,18 +194,7 @@ pub unsafe fn deserialize_fmu_state(
                 Ok(s) => s,
                 Err(e) => return e,
             };
-            let existing = (*state).cast::<StateBox>();
-            if existing.is_null() {
-                *state = Box::into_raw(Box::new(new)) as sys::fmi2FMUstate;
-            } else if (*existing).magic == LIVE_STATE {
-                *existing = new;
-            } else {
-                return inst.fail(
-                    Status::Error,
-                    "fmi2DeSerializeFMUstate: *FMUstate is neither NULL nor a state of this FMU",
-                );
-            }
-            Status::Ok
+            store_state(inst, Api::DeSerializeFMUstate, state, new)
         })
     }
 }
