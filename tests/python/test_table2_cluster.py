@@ -65,6 +65,29 @@ def test_a_failed_run_is_recorded_the_others_are_combined(tmp_path, export_progr
     assert "population × iterations = 2 × 2" in text and "1 worker(s)" in text
     assert "| ANFIS | 2 |" in text, text
     assert any("csa run 0 failed" in m for m in doc.missing)
+    # Scored on the closed loop's demands (`export closed-loop`, which needs every trainer's
+    # model): missing here, so the part says so and the report fails.
+    assert any("closed_loop.json` does not exist" in m for m in doc.missing), (
+        doc.missing
+    )
+    (out / "closed_loop.json").write_text(
+        json.dumps(
+            {
+                "series": "v1_random_s0_adrc_exact.csv",
+                "samples": 10,
+                "i_max": 3.0,
+                "outside_training_force": 0.25,
+                "exact_force_error": 1.5,
+                "models": [{"name": "anfis", "current_rmse": 0.123456}],
+            }
+        )
+    )
+    doc = Doc("t")
+    paper_scale(
+        doc, Inputs(tmp_path / "none", tmp_path, tmp_path, tmp_path, paper_scale=out)
+    )
+    assert "| ANFIS | 0.12346 |" in doc.markdown(), doc.markdown()
+    assert not any("closed_loop" in m for m in doc.missing)
     doc = Doc("t")
     paper_scale(doc, Inputs(out, tmp_path, tmp_path, tmp_path))
     assert "Not run by this job" in doc.markdown() and not doc.missing

@@ -343,9 +343,9 @@ def paper_scale(doc: Doc, inp: Inputs) -> None:
             "(every training run a dask task) beside the main job's models."
         )
         return
-    # The same parts as the main table, on the paper-scale models.
+    # The main table's parts on the paper-scale models (the baselines are the main table's).
     scaled = replace(inp, models=inp.paper_scale, _cache={})
-    for fn in (budget, distributed, table, runs):
+    for fn in (budget, distributed, table, closed_loop, runs):
         part(doc, scaled, fn)
 
 
