@@ -5,6 +5,8 @@ use std::ffi::CString;
 use std::path::PathBuf;
 use std::sync::{Mutex, Once, OnceLock};
 
+pub mod glue;
+
 use fmi::fmi2::binding::{self, Fmi2Binding};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::traits::FmiImport;

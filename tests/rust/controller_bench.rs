@@ -1,19 +1,33 @@
 //! Benchmark: cost of one controller step (tuned preset: ADRC with the ICSA-ANFIS and the exact
 //! inverse, and the anchor laws) through SeatController.fmu's native ABI (SetReal of 5
 //! measurements + GetReal + DoStep, the `fmi` importer) beside `SeatController::step` called
-//! directly in Rust, in the same run.
+//! directly in Rust, in the same run, and the glue (ABI step − direct step) beside the floor: the
+//! same calls on a slave that only moves values (`tests/floor-fmu`, `glue.rs`). Target: glue within
+//! 100 ns of the floor.
 //!
-//! `cargo run --release -p integration-tests --example controller_abi_bench` (after packing the FMUs).
+//! `cargo run --release -p integration-tests --example controller_abi_bench [-- --quick]` (after
+//! packing the FMUs; `--quick` only checks that it runs).
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;
+use integration_tests::glue;
 use seat_controller::{Choice, ControllerParams, Measurements, Preset, SeatController, Strategy};
 
 const H: f64 = 1e-3;
-const STEPS: usize = 100_000;
+const FULL: glue::Budget = glue::Budget {
+    steps: 100_000,
+    reps: 5,
+};
+const INPUTS: [&str; 5] = [
+    "seat_displacement",
+    "seat_velocity",
+    "seat_acceleration",
+    "stroke",
+    "stroke_velocity",
+];
 
 fn sample(k: usize) -> [f64; 5] {
     let t = k as f64 * H;
@@ -23,7 +37,7 @@ fn sample(k: usize) -> [f64; 5] {
     [z, v, -w * w * z, 0.6 * z, 0.6 * v]
 }
 
-fn direct(strategy: Strategy, model: Option<anfis::Anfis>) -> f64 {
+fn direct(strategy: Strategy, model: Option<anfis::Anfis>, steps: usize) -> f64 {
     let p = ControllerParams {
         strategy,
         ..ControllerParams::preset(Preset::Tuned)
@@ -31,7 +45,7 @@ fn direct(strategy: Strategy, model: Option<anfis::Anfis>) -> f64 {
     let mut c = SeatController::new(p, model).unwrap();
     let start = Instant::now();
     let mut sum = 0.0;
-    for k in 0..STEPS {
+    for k in 0..steps {
         let m = sample(k);
         let m = Measurements {
             seat_displacement: m[0],
@@ -44,22 +58,13 @@ fn direct(strategy: Strategy, model: Option<anfis::Anfis>) -> f64 {
         sum += c.step(black_box(&m), H).unwrap().current;
     }
     black_box(sum);
-    start.elapsed().as_nanos() as f64 / STEPS as f64
+    start.elapsed().as_nanos() as f64 / steps as f64
 }
 
-fn through_fmi(import: &fmi::fmi2::import::Fmi2Import, strategy: Strategy) -> f64 {
+fn through_fmi(import: &fmi::fmi2::import::Fmi2Import, strategy: Strategy, steps: usize) -> f64 {
     let md = import.model_description();
     let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
-    let inputs: Vec<u32> = [
-        "seat_displacement",
-        "seat_velocity",
-        "seat_acceleration",
-        "stroke",
-        "stroke_velocity",
-    ]
-    .iter()
-    .map(|n| vr(n))
-    .collect();
+    let inputs: Vec<u32> = INPUTS.iter().map(|n| vr(n)).collect();
     let current = [vr("current")];
     let mut c = import.instantiate_cs("bench", false, false).unwrap();
     c.setup_experiment(None, 0.0, None).unwrap();
@@ -70,18 +75,14 @@ fn through_fmi(import: &fmi::fmi2::import::Fmi2Import, strategy: Strategy) -> f6
     let mut out = [0.0];
     let mut sum = 0.0;
     let start = Instant::now();
-    for k in 0..STEPS {
+    for k in 0..steps {
         c.set_real(&inputs, &black_box(sample(k))).unwrap();
         c.get_real(&current, &mut out).unwrap();
         c.do_step(k as f64 * H, H, true).unwrap();
         sum += out[0];
     }
     black_box(sum);
-    start.elapsed().as_nanos() as f64 / STEPS as f64
-}
-
-fn best(mut f: impl FnMut() -> f64) -> f64 {
-    (0..5).map(|_| f()).fold(f64::INFINITY, f64::min)
+    start.elapsed().as_nanos() as f64 / steps as f64
 }
 
 fn main() {
@@ -98,22 +99,45 @@ fn main() {
         })
         .model;
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    let budget = glue::Budget::from_args(FULL);
     println!(
-        "controller step at h = 1 ms, {STEPS} steps, best of 5; load average {}",
+        "controller step at h = 1 ms, {} steps, best of {} interleaved; load average {}",
+        budget.steps,
+        budget.reps,
         load.trim()
     );
     println!(
         "(through the ABI a step is SetReal(5) + GetReal(current, computed for the new sample) + DoStep,"
     );
     println!(" which commits that computation: the command is computed once per sample)");
+    let floor = glue::floor("SeatController");
+    let md = import.model_description();
+    let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
+    let inputs: Vec<u32> = INPUTS.iter().map(|n| vr(n)).collect();
+    let current = [vr("current")];
+    let values = sample(7);
+    let none = |_: &mut fmi::fmi2::instance::InstanceCS| {};
+    let low = glue::calls(&floor, &none, &inputs, &values, &current, H, budget);
+    let ours = glue::calls(&import, &none, &inputs, &values, &current, H, budget);
+    glue::print_calls(&ours, &low, inputs.len(), 1);
+    println!(
+        "floor: SetReal + GetReal + DoStep {:.1} ns; target: glue (through FMI - direct) <= floor + 100 ns",
+        low.total()
+    );
     for strategy in Strategy::ALL.iter().copied().filter(|s| s.code() >= 2) {
         let model = strategy.uses_anfis().then(|| model.clone());
         let label = strategy.item().name;
-        let d = best(|| direct(strategy, model.clone()));
-        let f = best(|| through_fmi(&import, strategy));
+        // Interleaved, so that a change of machine speed hits both alike.
+        let (mut d, mut f) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..budget.reps {
+            d = d.min(direct(strategy, model.clone(), budget.steps));
+            f = f.min(through_fmi(&import, strategy, budget.steps));
+        }
         println!(
-            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns   ratio {:.2}",
-            f / d
+            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns   ratio {:.2}   glue {:6.1} ns = floor {:+6.1} ns",
+            f / d,
+            f - d,
+            f - d - low.total()
         );
     }
 }

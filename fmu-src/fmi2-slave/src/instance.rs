@@ -59,8 +59,9 @@ pub struct Instance {
     pub(crate) string_out: Vec<CString>,
     /// The variables of each base type indexed by value reference (contiguous: `ModelInfo::check`).
     by_vr: [Vec<&'static Variable>; 4],
-    /// The Real outputs, checked for finiteness whenever the model computed them.
-    real_outputs: Vec<&'static Variable>,
+    /// The value references of the Real outputs, checked for finiteness whenever the model
+    /// computed them.
+    real_outputs: Vec<u32>,
 }
 
 fn index_by_vr(info: &'static ModelInfo) -> [Vec<&'static Variable>; 4] {
@@ -87,28 +88,40 @@ impl Scalar for f64 {
     fn store(v: &mut Values) -> &mut Vec<Self> {
         &mut v.real
     }
+    #[inline]
     fn check(var: &Variable, value: f64) -> Result<(), String> {
-        if !value.is_finite() {
-            return if var.non_finite_ok {
-                Ok(())
-            } else {
-                Err(format!("{value} is not a finite number"))
-            };
-        }
-        if let Kind::Real { min, max, unit, .. } = var.kind {
-            let u = || unit.map(|u| format!(" {u}")).unwrap_or_default();
-            if let Some(lo) = min
-                && value < lo
-            {
-                return Err(format!("{value}{u} is below the minimum {lo}{u}", u = u()));
+        let ok = if value.is_finite() {
+            match var.kind {
+                Kind::Real { min, max, .. } => {
+                    min.is_none_or(|lo| value >= lo) && max.is_none_or(|hi| value <= hi)
+                }
+                _ => true,
             }
-            if let Some(hi) = max
-                && value > hi
-            {
-                return Err(format!("{value}{u} is above the maximum {hi}{u}", u = u()));
-            }
+        } else {
+            var.non_finite_ok
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(real_refusal(var, value))
         }
-        Ok(())
+    }
+}
+
+/// Why [`Scalar::check`] refused the Real `value` of `var`.
+#[cold]
+fn real_refusal(var: &Variable, value: f64) -> String {
+    if !value.is_finite() {
+        return format!("{value} is not a finite number");
+    }
+    let Kind::Real { min, max, unit, .. } = var.kind else {
+        return format!("{value} is refused");
+    };
+    let u = unit.map(|u| format!(" {u}")).unwrap_or_default();
+    match (min, max) {
+        (Some(lo), _) if value < lo => format!("{value}{u} is below the minimum {lo}{u}"),
+        (_, Some(hi)) if value > hi => format!("{value}{u} is above the maximum {hi}{u}"),
+        _ => format!("{value}{u} is refused"),
     }
 }
 
@@ -185,6 +198,7 @@ impl Instance {
                 .variables
                 .iter()
                 .filter(|v| v.causality == Causality::Output && v.base_type() == BaseType::Real)
+                .map(|v| v.vr)
                 .collect(),
         }))
     }
@@ -200,6 +214,7 @@ impl Instance {
             .log(sys::fmi2Status_fmi2OK, Category::Events, message);
     }
 
+    #[inline]
     pub(crate) fn trace(&self, message: impl FnOnce() -> String) {
         if self.log.wants(Category::Calls) {
             self.log
@@ -257,23 +272,27 @@ impl Instance {
     /// Make the Real outputs presentable: `-0` becomes `0`; then the first the model left NaN or
     /// infinite, as an error message.
     fn check_outputs(&mut self) -> Result<(), String> {
-        for v in &self.real_outputs {
-            let x = &mut self.values.real[v.vr as usize];
-            if *x == 0.0 {
-                *x = 0.0;
+        let mut bad = None;
+        for &vr in &self.real_outputs {
+            let x = &mut self.values.real[vr as usize];
+            *x += 0.0; // -0 + 0 = +0; every other value, NaN included, is unchanged
+            if bad.is_none() && !x.is_finite() {
+                bad = Some(vr);
             }
         }
-        match self
-            .real_outputs
-            .iter()
-            .find(|v| !self.values.real[v.vr as usize].is_finite())
-        {
-            Some(v) => Err(format!(
-                "output '{}' = {} is not finite: inputs or parameters outside the model's range?",
-                v.name, self.values.real[v.vr as usize]
-            )),
+        match bad {
+            Some(vr) => Err(self.non_finite_output(vr)),
             None => Ok(()),
         }
+    }
+
+    #[cold]
+    fn non_finite_output(&self, vr: u32) -> String {
+        let name = self.variable(BaseType::Real, vr).map_or("?", |v| v.name);
+        format!(
+            "output '{name}' = {} is not finite: inputs or parameters outside the model's range?",
+            self.values.real[vr as usize]
+        )
     }
 
     /// Configure the model from the current values (initialisation), or say which value is wrong.
@@ -373,7 +392,14 @@ impl Instance {
         Ok(())
     }
 
-    pub(crate) fn get<T: Scalar>(&mut self, api: &str, vrs: &[u32], out: &mut [T]) -> Status {
+    /// The values of `vrs` into `out`, each converted by `to` (no allocation).
+    pub(crate) fn get<T: Scalar, C>(
+        &mut self,
+        api: &str,
+        vrs: &[u32],
+        out: &mut [C],
+        to: impl Fn(T) -> C,
+    ) -> Status {
         if let Err(e) = self.check_vrs(api, T::TYPE, vrs) {
             return self.fail(Status::Error, &e);
         }
@@ -382,7 +408,7 @@ impl Instance {
         }
         let store = T::store(&mut self.values);
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = store[vr as usize];
+            *o = to(store[vr as usize]);
         }
         Status::Ok
     }
@@ -398,8 +424,9 @@ impl Instance {
     }
 
     /// May this variable be set now? (FMI 2.0 §4.2.4; inputs are also accepted while instantiated.)
-    fn settable(&self, var: &Variable) -> Result<(), String> {
-        let ok = match (var.causality, self.phase) {
+    #[inline]
+    fn settable(&self, var: &Variable) -> bool {
+        match (var.causality, self.phase) {
             (
                 Causality::Input,
                 Phase::Instantiated | Phase::InitializationMode | Phase::StepComplete,
@@ -407,10 +434,12 @@ impl Instance {
             (Causality::Parameter, Phase::Instantiated | Phase::InitializationMode) => true,
             (Causality::Parameter, Phase::StepComplete) => var.variability == Variability::Tunable,
             _ => false,
-        };
-        if ok {
-            return Ok(());
         }
+    }
+
+    /// Why [`Instance::settable`] refused `var`.
+    #[cold]
+    fn not_settable(&self, var: &Variable) -> String {
         let what = match (var.causality, var.variability) {
             (Causality::Parameter, Variability::Fixed) => {
                 "a fixed parameter (set it before fmi2ExitInitializationMode)"
@@ -420,21 +449,30 @@ impl Instance {
             (Causality::Local, _) => "a local variable",
             _ => "this variable",
         };
-        Err(format!(
+        format!(
             "'{}' is {what} and cannot be set in state {}",
             var.name,
             self.phase.standard_name()
-        ))
+        )
     }
 
-    /// Set values after checking every one of them; nothing is stored unless all are acceptable.
-    fn set_with<T, F>(&mut self, api: &str, vrs: &[u32], vals: &[T], store: F) -> Status
-    where
-        F: Fn(&mut Values, usize, &T),
-        T: SetCheck,
-    {
+    /// Set the values `vals` converted by `to`, after checking every one of them; nothing is
+    /// stored unless all are acceptable (no allocation but a tunable change's candidate values).
+    pub(crate) fn set<C: Copy, T: SetCheck>(
+        &mut self,
+        api: &str,
+        vrs: &[u32],
+        vals: &[C],
+        to: impl Fn(C) -> Result<T, &'static str>,
+    ) -> Status {
+        // The arguments first (a NULL or malformed value), then the variables they are set to.
+        for (i, &val) in vals.iter().enumerate() {
+            if let Err(why) = to(val) {
+                return self.fail(Status::Error, &format!("{api}: value[{i}] {why}"));
+            }
+        }
         let mut tunable = false;
-        for (&vr, val) in vrs.iter().zip(vals) {
+        for (&vr, &val) in vrs.iter().zip(vals) {
             let Some(var) = self.variable(T::TYPE, vr) else {
                 return self.fail(
                     Status::Error,
@@ -445,18 +483,27 @@ impl Instance {
                     ),
                 );
             };
-            if let Err(e) = self.settable(var).and_then(|_| val.check(var)) {
+            let checked = match to(val) {
+                Ok(x) if self.settable(var) => x.check(var),
+                _ => Err(self.not_settable(var)),
+            };
+            if let Err(e) = checked {
                 return self.fail(Status::Error, &format!("{api}: '{}': {e}", var.name));
             }
             tunable |= var.causality == Causality::Parameter;
         }
+        let store = |values: &mut Values| {
+            for (&vr, &val) in vrs.iter().zip(vals) {
+                if let Ok(x) = to(val) {
+                    x.put(values, vr as usize);
+                    values.mark_set(T::TYPE, vr as usize);
+                }
+            }
+        };
         if tunable && self.phase == Phase::StepComplete {
             // A tunable parameter during simulation: let the model accept or refuse the new set whole.
             let mut candidate = self.values.clone();
-            for (&vr, val) in vrs.iter().zip(vals) {
-                store(&mut candidate, vr as usize, val);
-                candidate.mark_set(T::TYPE, vr as usize);
-            }
+            store(&mut candidate);
             if let Err(e) = self.model.parameters_changed(&candidate) {
                 return self.fail(Status::Error, &format!("{api}: {e}; nothing was changed"));
             }
@@ -466,26 +513,10 @@ impl Instance {
                 self.time
             ));
         } else {
-            for (&vr, val) in vrs.iter().zip(vals) {
-                store(&mut self.values, vr as usize, val);
-                self.values.mark_set(T::TYPE, vr as usize);
-            }
+            store(&mut self.values);
         }
         self.outputs_stale = true;
         Status::Ok
-    }
-
-    pub(crate) fn set<T: Scalar + SetCheck>(
-        &mut self,
-        api: &str,
-        vrs: &[u32],
-        vals: &[T],
-    ) -> Status {
-        self.set_with(api, vrs, vals, |v, i, x| T::store(v)[i] = *x)
-    }
-
-    pub(crate) fn set_strings(&mut self, api: &str, vrs: &[u32], vals: &[String]) -> Status {
-        self.set_with(api, vrs, vals, |v, i, x| v.string[i] = x.clone())
     }
 
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Status {
@@ -642,10 +673,11 @@ impl Instance {
     }
 }
 
-/// The per-value check of a set call (strings: no declared bounds).
+/// The per-value check of a set call (strings: no declared bounds) and where the value goes.
 pub(crate) trait SetCheck {
     const TYPE: BaseType;
     fn check(&self, var: &Variable) -> Result<(), String>;
+    fn put(self, v: &mut Values, vr: usize);
 }
 
 impl<T: Scalar> SetCheck for T {
@@ -653,11 +685,17 @@ impl<T: Scalar> SetCheck for T {
     fn check(&self, var: &Variable) -> Result<(), String> {
         <T as Scalar>::check(var, *self)
     }
+    fn put(self, v: &mut Values, vr: usize) {
+        T::store(v)[vr] = self;
+    }
 }
 
 impl SetCheck for String {
     const TYPE: BaseType = BaseType::String;
     fn check(&self, _: &Variable) -> Result<(), String> {
         Ok(())
+    }
+    fn put(self, v: &mut Values, vr: usize) {
+        v.string[vr] = self;
     }
 }

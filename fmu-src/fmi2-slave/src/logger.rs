@@ -117,6 +117,7 @@ impl Logger {
         Ok(())
     }
 
+    #[inline]
     pub fn wants(&self, category: Category) -> bool {
         match category {
             Category::Events | Category::Calls => {

@@ -52,6 +52,19 @@ impl DamperState {
 
     /// Refuses a state that cannot be continued (e.g. a corrupt [`MrDamper::set_state`]).
     fn check(&self) -> Result<(), StepError> {
+        // Every step calls this: the common case (all finite, both step sizes positive) first.
+        let (pv, ph) = self.previous.map_or((0.0, 1.0), |p| (p.v, p.h));
+        let h_next = self.h_next.unwrap_or(1.0);
+        let sum = self.y + self.z + self.i_eff + pv + ph + h_next + self.err_prev;
+        if sum.is_finite() && ph > 0.0 && h_next > 0.0 {
+            return Ok(());
+        }
+        self.explain()
+    }
+
+    /// [`DamperState::check`] field by field, naming the first bad one.
+    #[cold]
+    fn explain(&self) -> Result<(), StepError> {
         let prev_h = self.previous.map(|p| p.h);
         let scalars = [
             ("y", Some(self.y)),

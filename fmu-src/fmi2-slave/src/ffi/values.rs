@@ -3,38 +3,21 @@
 use std::ffi::CStr;
 
 use super::{arrays, arrays_mut, c_str, guarded};
-use crate::instance::{Instance, Scalar, Status};
+use crate::instance::{Scalar, SetCheck, Status};
 use crate::machine::Api;
 use crate::sys;
 
 /// A C value type of the `fmi2Get…` functions and the runtime's value type it is read from.
 trait Gettable: Copy {
-    type Stored: Scalar + Default;
+    type Stored: Scalar;
     fn from_stored(x: Self::Stored) -> Self;
 }
 
 /// A C value type of the `fmi2Set…` functions: converted to the runtime's value type (the error
-/// says why not), then set through the instance.
+/// says why not), then checked and stored by the instance.
 trait Settable: Copy {
-    type Stored: SetValue;
+    type Stored: SetCheck;
     fn to_stored(self) -> Result<Self::Stored, &'static str>;
-}
-
-/// How the instance stores a set of values of one type.
-trait SetValue: Sized {
-    fn set(inst: &mut Instance, api: &str, vrs: &[u32], vals: &[Self]) -> Status;
-}
-
-impl<T: Scalar + crate::instance::SetCheck> SetValue for T {
-    fn set(inst: &mut Instance, api: &str, vrs: &[u32], vals: &[T]) -> Status {
-        inst.set(api, vrs, vals)
-    }
-}
-
-impl SetValue for String {
-    fn set(inst: &mut Instance, api: &str, vrs: &[u32], vals: &[String]) -> Status {
-        inst.set_strings(api, vrs, vals)
-    }
 }
 
 macro_rules! same_type {
@@ -45,23 +28,16 @@ macro_rules! same_type {
                 x
             }
         }
+
+        impl Settable for $t {
+            type Stored = $t;
+            fn to_stored(self) -> Result<$t, &'static str> {
+                Ok(self)
+            }
+        }
     )*};
 }
 same_type!(f64, i32);
-
-impl Settable for f64 {
-    type Stored = f64;
-    fn to_stored(self) -> Result<f64, &'static str> {
-        Ok(self)
-    }
-}
-
-impl Settable for i32 {
-    type Stored = i32;
-    fn to_stored(self) -> Result<i32, &'static str> {
-        Ok(self)
-    }
-}
 
 /// `fmi2Boolean` is an `int`: read as 0/1, any non-zero value sets true.
 #[derive(Clone, Copy)]
@@ -99,7 +75,7 @@ impl Settable for CStringArg {
     }
 }
 
-/// Every `fmi2Get…` but `fmi2GetString`.
+/// Every `fmi2Get…` but `fmi2GetString`: the values converted straight into the caller's array.
 unsafe fn get_values<C: Gettable>(
     c: sys::fmi2Component,
     api: Api,
@@ -108,22 +84,14 @@ unsafe fn get_values<C: Gettable>(
     out: *mut C,
 ) -> sys::fmi2Status {
     unsafe {
-        guarded(c, api, |inst| {
-            let (vrs, out) = match arrays_mut(inst, api, vr, n, out) {
-                Ok(a) => a,
-                Err(s) => return s,
-            };
-            let mut got = vec![C::Stored::default(); n];
-            let status = inst.get(api.name(), vrs, &mut got);
-            for (o, x) in out.iter_mut().zip(got) {
-                *o = C::from_stored(x);
-            }
-            status
+        guarded(c, api, |inst| match arrays_mut(inst, api, vr, n, out) {
+            Ok((vrs, out)) => inst.get(api.name(), vrs, out, C::from_stored),
+            Err(s) => s,
         })
     }
 }
 
-/// Every `fmi2Set…`: the values converted, then checked and stored by the instance.
+/// Every `fmi2Set…`: the values converted, checked and stored by the instance (all or none).
 unsafe fn set_values<C: Settable>(
     c: sys::fmi2Component,
     api: Api,
@@ -132,22 +100,9 @@ unsafe fn set_values<C: Settable>(
     vals: *const C,
 ) -> sys::fmi2Status {
     unsafe {
-        guarded(c, api, |inst| {
-            let (vrs, vals) = match arrays(inst, api, vr, n, vals) {
-                Ok(a) => a,
-                Err(s) => return s,
-            };
-            let mut stored = Vec::with_capacity(n);
-            for (i, v) in vals.iter().enumerate() {
-                match v.to_stored() {
-                    Ok(x) => stored.push(x),
-                    Err(why) => {
-                        return inst
-                            .fail(Status::Error, &format!("{}: value[{i}] {why}", api.name()));
-                    }
-                }
-            }
-            C::Stored::set(inst, api.name(), vrs, &stored)
+        guarded(c, api, |inst| match arrays(inst, api, vr, n, vals) {
+            Ok((vrs, vals)) => inst.set(api.name(), vrs, vals, C::to_stored),
+            Err(s) => s,
         })
     }
 }

@@ -1,0 +1,169 @@
+//! The floor of the glue benchmarks: `tests/floor-fmu` (a slave that only moves values) packed with a
+//! real FMU's modelDescription.xml, and per-call timings of the calls a master makes each step, on
+//! our FMU and on the floor in the same run.
+
+use std::hint::black_box;
+use std::io::{Cursor, Read, Write};
+use std::path::PathBuf;
+use std::time::Instant;
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+
+/// The floor's shared library, built once per process (`cargo build --release -p fmi-floor`).
+fn floor_library() -> PathBuf {
+    static LIB: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    LIB.get_or_init(|| {
+        let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = std::process::Command::new(cargo)
+            .args(["build", "--release", "-q", "-p", "fmi-floor"])
+            .current_dir(&root)
+            .status()
+            .expect("running cargo build -p fmi-floor");
+        assert!(status.success(), "building the floor FMU failed ({status})");
+        let target =
+            std::env::var_os("CARGO_TARGET_DIR").map_or(root.join("target"), PathBuf::from);
+        target.join("release/libfmi_floor.so")
+    })
+    .clone()
+}
+
+/// The floor with the shape of the packed FMU `id`: its modelDescription.xml, the floor's library.
+pub fn floor(id: &str) -> Fmi2Import {
+    let mut real = zip::ZipArchive::new(std::fs::File::open(crate::fmu_path(id)).unwrap()).unwrap();
+    let mut description = String::new();
+    real.by_name("modelDescription.xml")
+        .unwrap()
+        .read_to_string(&mut description)
+        .unwrap();
+    let library = std::fs::read(floor_library()).expect("the floor library was built");
+    let mut bytes = Vec::new();
+    {
+        let mut out = zip::ZipWriter::new(Cursor::new(&mut bytes));
+        let opts = zip::write::SimpleFileOptions::default();
+        out.start_file("modelDescription.xml", opts).unwrap();
+        out.write_all(description.as_bytes()).unwrap();
+        out.start_file(format!("binaries/linux64/{id}.so"), opts)
+            .unwrap();
+        out.write_all(&library).unwrap();
+        out.finish().unwrap();
+    }
+    fmi::import::new(Cursor::new(bytes)).expect("the fmi crate imports the floor FMU")
+}
+
+/// Loop length and repetitions of a bench: `--quick` (or `MR_SEAT_BENCH_QUICK=1`) only checks that it
+/// runs, as `tests/run` does; its figures mean nothing.
+#[derive(Clone, Copy, Debug)]
+pub struct Budget {
+    pub steps: usize,
+    pub reps: usize,
+}
+
+impl Budget {
+    /// `full` unless the bench was asked to be quick.
+    pub fn from_args(full: Budget) -> Budget {
+        let quick = std::env::args().any(|a| a == "--quick")
+            || std::env::var("MR_SEAT_BENCH_QUICK").is_ok_and(|v| v != "0");
+        if quick {
+            Budget {
+                steps: 500,
+                reps: 1,
+            }
+        } else {
+            full
+        }
+    }
+}
+
+/// Nanoseconds per call of one master call, repeated.
+#[derive(Clone, Copy, Debug)]
+pub struct Calls {
+    /// `fmi2SetReal` of the inputs.
+    pub set: f64,
+    /// `fmi2GetReal` of the outputs, nothing changed since the last read.
+    pub get: f64,
+    /// `fmi2DoStep` (on our FMU this includes the model's step).
+    pub step: f64,
+}
+
+impl Calls {
+    /// Set + get + step.
+    pub fn total(&self) -> f64 {
+        self.set + self.get + self.step
+    }
+}
+
+/// Best of `reps` timings of `f` (which runs `n` calls), in ns per call.
+pub fn best(reps: usize, n: usize, mut f: impl FnMut(usize)) -> f64 {
+    (0..reps)
+        .map(|_| {
+            let start = Instant::now();
+            f(n);
+            start.elapsed().as_nanos() as f64 / n as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// An initialised instance of `import` with `configure` applied before initialisation.
+pub fn started(import: &Fmi2Import, configure: &dyn Fn(&mut InstanceCS)) -> InstanceCS {
+    let mut inst = import.instantiate_cs("glue", false, false).unwrap();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    configure(&mut inst);
+    Common::enter_initialization_mode(&mut inst).unwrap();
+    Common::exit_initialization_mode(&mut inst).unwrap();
+    inst
+}
+
+/// Per-call times of `fmi2SetReal(inputs, values)`, `fmi2GetReal(outputs)` and `fmi2DoStep(h)`,
+/// each timed alone in a loop of `budget.steps` calls (best of `budget.reps`).
+pub fn calls(
+    import: &Fmi2Import,
+    configure: &dyn Fn(&mut InstanceCS),
+    inputs: &[u32],
+    values: &[f64],
+    outputs: &[u32],
+    h: f64,
+    budget: Budget,
+) -> Calls {
+    let (n, reps) = (budget.steps, budget.reps);
+    let mut inst = started(import, configure);
+    let mut out = vec![0.0; outputs.len()];
+    let set = best(reps, n, |n| {
+        for _ in 0..n {
+            inst.set_real(inputs, black_box(values)).unwrap();
+        }
+    });
+    inst.get_real(outputs, &mut out).unwrap();
+    let get = best(reps, n, |n| {
+        for _ in 0..n {
+            inst.get_real(outputs, &mut out).unwrap();
+            black_box(&out);
+        }
+    });
+    let mut t = 0.0;
+    let step = best(reps, n, |n| {
+        for _ in 0..n {
+            inst.do_step(t, h, true).unwrap();
+            t += h;
+        }
+    });
+    Calls { set, get, step }
+}
+
+/// Prints the per-call table of our FMU beside the floor.
+pub fn print_calls(ours: &Calls, floor: &Calls, n_in: usize, n_out: usize) {
+    println!("per call (ns)                             ours     floor");
+    println!(
+        "  fmi2SetReal ({n_in} values)          {:9.1} {:9.1}",
+        ours.set, floor.set
+    );
+    println!(
+        "  fmi2GetReal ({n_out} values)          {:9.1} {:9.1}",
+        ours.get, floor.get
+    );
+    println!(
+        "  fmi2DoStep (ours: with the model) {:9.1} {:9.1}",
+        ours.step, floor.step
+    );
+}
