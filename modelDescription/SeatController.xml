@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{e8cc6213-d859-26b4-4149-3ceef1c238a7}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.1.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{bfd503ea-2116-1744-286a-6d591843232e}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeatController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -21,6 +21,9 @@
     <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
     <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
     <Unit name="1"><BaseUnit/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="m2/s"><BaseUnit m="2" s="-1"/></Unit>
+    <Unit name="N2.s"><BaseUnit kg="2" m="2" s="-3"/></Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="Strategy" description="How the controller turns its estimates into a current">
@@ -35,12 +38,14 @@
         <Item name="add" value="7" description="Acceleration-driven damper (ADD; Savaresi et al. 2005): I_max when d2z_s/dt2 * dx/dt &gt; 0"/>
         <Item name="sh_add" value="8" description="Mixed skyhook-ADD (Savaresi &amp; Spelta 2007): skyhook below, ADD above the crossover sh_add_crossover"/>
         <Item name="lqr_clipped" value="9" description="Clipped-optimal LQR (Dyke et al. 1996) on the estimated seat-driver state"/>
+        <Item name="mpc" value="10" description="Model predictive control of the damper force on the 3-DOF plant (Kalman-estimated state, road velocity predicted zero, the damper's force band as constraint), through the inverse of mpc_inverse"/>
       </Enumeration>
     </SimpleType>
-    <SimpleType name="Preset" description="Where the parameters that are not set come from">
+    <SimpleType name="Preset" description="Which parameters a preset overrides, and with what">
       <Enumeration>
-        <Item name="paper" value="0" description="The paper's reading: r = 0, k_p = omega_c^2, k_d = 2 xi omega_c, the inverse asked for every demand"/>
-        <Item name="tuned" value="1" description="Tuned by measurement on the reference plant (the default)"/>
+        <Item name="paper" value="0" description="The paper's reading overrides the parameters that say so: r = 0, k_p = omega_c^2, k_d = 2 xi omega_c, omega_o = 4 omega_c, b0 = -1/m_s, the inverse asked for every demand"/>
+        <Item name="tuned" value="1" description="The values tuned for the sensor configuration (presets/tuned.json) override the parameters that say so (the default)"/>
+        <Item name="none" value="2" description="Every parameter as written (their start values are the tuned values for ideal sensors)"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Sensors" description="Which measurements the observation layer uses">
@@ -53,6 +58,14 @@
       <Enumeration>
         <Item name="zero" value="0" description="r = 0: hold the absolute seat position (the paper)"/>
         <Item name="washout" value="1" description="r = first-order low-pass of the seat displacement at washout_cutoff: regulate its fast part only"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="MpcInverse" description="How the MPC's force becomes a current">
+      <Enumeration>
+        <Item name="exact" value="0" description="The exact numerical inverse of the damper model"/>
+        <Item name="anfis" value="1" description="The ANFIS inverse (hybrid-trained, anfis.json)"/>
+        <Item name="csa_anfis" value="2" description="The CSA-ANFIS inverse (csa_anfis.json)"/>
+        <Item name="icsa_anfis" value="3" description="The ICSA-ANFIS inverse (icsa_anfis.json)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -95,7 +108,7 @@
       <Real unit="A"/>
     </ScalarVariable>
     <!-- 8 -->
-    <ScalarVariable name="force_demand" valueReference="7" description="Damper force asked for after the limiter and the semi-active constraint (strategies other than ADRC: the quasi-static force of their current)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="force_demand" valueReference="7" description="Damper force asked for after the limiter and the semi-active constraint (on-off and passive strategies: the quasi-static force of their current)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 9 -->
@@ -107,140 +120,252 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- 11 -->
-    <ScalarVariable name="strategy" valueReference="0" description="Control strategy; every row of the comparison in one FMU. Follows the preset unless set: paper = adrc_icsa_anfis (the paper's controller), tuned = the best measured (the start value)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Strategy" start="8"/>
+    <ScalarVariable name="fallback_count" valueReference="0" description="Samples since the start at which the strategy could not decide as designed and used its fallback (the model-based laws: sh_add on the same estimates)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
     </ScalarVariable>
     <!-- 12 -->
-    <ScalarVariable name="preset" valueReference="1" description="Values of every parameter not set explicitly: tuned (the default; the start values shown) or paper (the paper's reading, Table 4 reproducible)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Preset" start="1"/>
+    <ScalarVariable name="warning_count" valueReference="1" description="Samples since the start that were held with a warning (a non-finite measurement or result); each run of them is logged once" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
     </ScalarVariable>
     <!-- 13 -->
-    <ScalarVariable name="sensors" valueReference="2" description="Sensor configuration: ideal (all measurements used) or realistic (seat accelerometer and stroke sensor, optionally a cab accelerometer; every strategy uses the same estimates)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Sensors" start="0"/>
+    <ScalarVariable name="strategy" valueReference="2" description="Control strategy; every row of the comparison in one FMU. The paper's controller is adrc_icsa_anfis with preset = paper. Never overridden by a preset" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Strategy" start="8"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="reference" valueReference="3" description="Reference of the PD law: zero (the paper) or washout (low-pass of the seat displacement at washout_cutoff)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Reference" start="1"/>
+    <ScalarVariable name="preset" valueReference="3" description="Preset: tuned (the default) overrides the tuned parameters with the values tuned for the sensor configuration; paper overrides the parameters of the paper's reading (Table 4 reproducible); none uses every parameter as written. Each parameter's description says what a preset does to it" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Preset" start="1"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="omega_c" valueReference="10" description="Controller bandwidth; k_p = omega_c^2, k_d = 2 xi omega_c (Eq. 22) unless k_p, k_d are set" causality="parameter" variability="fixed" initial="exact">
-      <Real start="50" unit="rad/s" min="1e-9"/>
+    <ScalarVariable name="sensors" valueReference="4" description="Sensor configuration: ideal (all measurements used) or realistic (seat accelerometer and stroke sensor, optionally a cab accelerometer; every strategy uses the same estimates)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Sensors" start="0"/>
     </ScalarVariable>
     <!-- 16 -->
-    <ScalarVariable name="omega_o" valueReference="11" description="Observer bandwidth; beta = (3 omega_o, 3 omega_o^2, omega_o^3) (Eq. 25)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="849.92869" unit="rad/s" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 17 -->
-    <ScalarVariable name="xi" valueReference="12" description="Damping ratio of the PD law; k_d = 2 xi omega_c unless k_d is set" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 18 -->
-    <ScalarVariable name="k_p" valueReference="13" description="PD gain on the seat displacement about the reference (Eq. 22); follows omega_c^2 when omega_c or xi is set and k_p is not" causality="parameter" variability="fixed" initial="exact">
-      <Real start="11917.812893" unit="1/s2" min="0"/>
-    </ScalarVariable>
-    <!-- 19 -->
-    <ScalarVariable name="k_d" valueReference="14" description="PD gain on the seat velocity (Eq. 22); k_d/|b0| is the sky-damping in N.s/m; follows 2 xi omega_c when omega_c or xi is set and k_d is not" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1001.736047" unit="1/s" min="0"/>
-    </ScalarVariable>
-    <!-- 20 -->
-    <ScalarVariable name="disturbance_gain" valueReference="15" description="Share g of the estimated disturbance z_3 cancelled: u = (u_0 - g z_3)/b_0 (the paper: 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.409727" unit="1" min="0"/>
-    </ScalarVariable>
-    <!-- 21 -->
-    <ScalarVariable name="washout_cutoff" valueReference="16" description="Cut-off of the washout reference (reference = washout)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="18.65352" unit="rad/s" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 22 -->
-    <ScalarVariable name="b0" valueReference="17" description="Nominal input gain; follows -1/m_s unless set (Eqs. 17-18; negative: the force acts -F on the seat)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="-0.1" unit="1/kg"/>
-    </ScalarVariable>
-    <!-- 23 -->
-    <ScalarVariable name="I_max" valueReference="18" description="Largest current the controller commands (the on current of the on-off laws)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="2.899658" unit="A" min="1e-6"/>
-    </ScalarVariable>
-    <!-- 24 -->
-    <ScalarVariable name="m_s" valueReference="19" description="Seat mass used by the controller (b0 = -1/m_s unless b0 is set; the LQR plant)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10" unit="kg" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 25 -->
-    <ScalarVariable name="i_passive" valueReference="20" description="Current of strategy passive_constant" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1" unit="A" min="0"/>
-    </ScalarVariable>
-    <!-- 26 -->
-    <ScalarVariable name="sh_add_crossover" valueReference="21" description="Crossover alpha of the mixed skyhook-ADD law: skyhook where |d2z_s/dt2| &lt;= alpha |dz_s/dt|, ADD elsewhere" causality="parameter" variability="fixed" initial="exact">
-      <Real start="58.876025" unit="rad/s" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 27 -->
-    <ScalarVariable name="lqr_m_b" valueReference="22" description="Clipped-optimal LQR plant: driver mass (Table 3)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="80" unit="kg" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 28 -->
-    <ScalarVariable name="lqr_k_b" valueReference="23" description="Clipped-optimal LQR plant: driver stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real start="102000" unit="N/m" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 29 -->
-    <ScalarVariable name="lqr_c_b" valueReference="24" description="Clipped-optimal LQR plant: driver damping" causality="parameter" variability="fixed" initial="exact">
-      <Real start="560" unit="N.s/m" min="0"/>
-    </ScalarVariable>
-    <!-- 30 -->
-    <ScalarVariable name="lqr_k_s" valueReference="25" description="Clipped-optimal LQR plant: seat suspension stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real start="13160" unit="N/m" min="0"/>
-    </ScalarVariable>
-    <!-- 31 -->
-    <ScalarVariable name="lqr_q_stroke" valueReference="26" description="Clipped-optimal LQR: weight of the stroke x^2 against the driver acceleration^2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10000" unit="1/s4" min="1e-12"/>
-    </ScalarVariable>
-    <!-- 32 -->
-    <ScalarVariable name="lqr_r_force" valueReference="27" description="Clipped-optimal LQR: weight of the force F^2 against the driver acceleration^2" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-6" unit="1/kg2" min="1e-18"/>
-    </ScalarVariable>
-    <!-- 33 -->
-    <ScalarVariable name="r_x" valueReference="28" description="Kalman filter: variance of the seat displacement noise (0 = exact measurement)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m2" min="0"/>
-    </ScalarVariable>
-    <!-- 34 -->
-    <ScalarVariable name="r_v" valueReference="29" description="Kalman filter: variance of the seat velocity noise" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m2/s2" min="0"/>
-    </ScalarVariable>
-    <!-- 35 -->
-    <ScalarVariable name="r_a" valueReference="30" description="Kalman filter: variance of the seat (and cab) acceleration noise" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0" unit="m2/s4" min="0"/>
-    </ScalarVariable>
-    <!-- 36 -->
-    <ScalarVariable name="q" valueReference="31" description="Kalman filter: intensity of the white-jerk process noise of the seat" causality="parameter" variability="fixed" initial="exact">
-      <Real start="100" unit="m2/s5" min="1e-12"/>
-    </ScalarVariable>
-    <!-- 37 -->
-    <ScalarVariable name="accel_highpass" valueReference="32" description="Realistic sensors: cut-off of the high-pass that removes the accelerometers' bias" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.3" unit="rad/s" min="1e-9"/>
-    </ScalarVariable>
-    <!-- 38 -->
-    <ScalarVariable name="r_stroke" valueReference="33" description="Realistic sensors: variance of the stroke-sensor noise (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="4e-10" unit="m2" min="0"/>
-    </ScalarVariable>
-    <!-- 39 -->
-    <ScalarVariable name="q_stroke" valueReference="34" description="Realistic sensors: white-jerk intensity of the stroke's kinematic model" causality="parameter" variability="fixed" initial="exact">
-      <Real start="100" unit="m2/s5" min="1e-12"/>
-    </ScalarVariable>
-    <!-- 40 -->
-    <ScalarVariable name="pseudo_r_x" valueReference="35" description="Realistic sensors: variance of the zero pseudo-measurement that bounds the integrated seat displacement" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0009" unit="m2" min="1e-18"/>
-    </ScalarVariable>
-    <!-- 41 -->
-    <ScalarVariable name="pseudo_r_v" valueReference="36" description="Realistic sensors: variance of the zero pseudo-measurement that bounds the integrated seat velocity" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.04" unit="m2/s2" min="1e-18"/>
-    </ScalarVariable>
-    <!-- 42 -->
-    <ScalarVariable name="saturation_aware" valueReference="0" description="A demand clipped at a bound commands that bound's current (I_max or 0 A); the inverse is asked only strictly inside the feasible band, an ANFIS model only inside its training ranges (the paper: false)" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
-    </ScalarVariable>
-    <!-- 43 -->
-    <ScalarVariable name="cab_accelerometer" valueReference="1" description="Realistic sensors: a cab floor accelerometer is connected to cab_acceleration" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="cab_accelerometer" valueReference="0" description="Realistic sensors: a cab floor accelerometer is connected to cab_acceleration" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="I_max" valueReference="10" description="Largest current the controller commands (the on current of the on-off laws). Overridden: preset = paper sets I_max = 3; preset = tuned sets the tuned value (ideal I_max = 2.899658, realistic I_max = 2.899658, realistic_cab_accelerometer I_max = 2.899658); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.899658" unit="A" min="1e-6"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="i_passive" valueReference="11" description="Current of strategy passive_constant" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="A" min="0"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="reference" valueReference="5" description="Reference of the PD law: zero (the paper) or washout (low-pass of the seat displacement at washout_cutoff). Overridden: preset = paper sets zero; preset = tuned sets the tuned value (ideal washout, realistic washout, realistic_cab_accelerometer washout); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Reference" start="1"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="omega_c" valueReference="12" description="Controller bandwidth of the paper's parametrisation (Sect. 4.1): with preset = paper, k_p = omega_c^2, k_d = 2 xi omega_c and omega_o = 4 omega_c; unused otherwise" causality="parameter" variability="fixed" initial="exact">
+      <Real start="50" unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="xi" valueReference="13" description="Damping ratio of the paper's parametrisation: with preset = paper, k_d = 2 xi omega_c; unused otherwise" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1" unit="1" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="omega_o" valueReference="14" description="Observer bandwidth; beta = (3 omega_o, 3 omega_o^2, omega_o^3) (Eq. 25). Overridden: preset = paper sets omega_o = 4 omega_c; preset = tuned sets the tuned value (ideal omega_o = 849.92869, realistic omega_o = 849.92869, realistic_cab_accelerometer omega_o = 849.92869); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="849.92869" unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="k_p" valueReference="15" description="PD gain on the seat displacement about the reference (Eq. 22). Overridden: preset = paper sets k_p = omega_c^2; preset = tuned sets the tuned value (ideal k_p = 11917.812893, realistic k_p = 11917.812893, realistic_cab_accelerometer k_p = 11917.812893); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="11917.812893" unit="1/s2" min="0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="k_d" valueReference="16" description="PD gain on the seat velocity (Eq. 22); k_d/|b0| is the sky-damping in N.s/m. Overridden: preset = paper sets k_d = 2 xi omega_c; preset = tuned sets the tuned value (ideal k_d = 1001.736047, realistic k_d = 1001.736047, realistic_cab_accelerometer k_d = 1001.736047); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="1001.736047" unit="1/s" min="0"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="disturbance_gain" valueReference="17" description="Share g of the estimated disturbance z_3 cancelled: u = (u_0 - g z_3)/b0 (the paper: 1). Overridden: preset = paper sets disturbance_gain = 1; preset = tuned sets the tuned value (ideal disturbance_gain = 1.409727, realistic disturbance_gain = 1.409727, realistic_cab_accelerometer disturbance_gain = 1.409727); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.409727" unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="washout_cutoff" valueReference="18" description="Cut-off of the washout reference (reference = washout). Overridden: preset = paper sets washout_cutoff = 1; preset = tuned sets the tuned value (ideal washout_cutoff = 18.65352, realistic washout_cutoff = 18.65352, realistic_cab_accelerometer washout_cutoff = 18.65352); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="18.65352" unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 27 -->
+    <ScalarVariable name="saturation_aware" valueReference="1" description="A demand clipped at a bound commands that bound's current (I_max or 0 A); the inverse is asked only strictly inside the feasible band, an ANFIS model only inside its training ranges (the paper: false). Overridden: preset = paper sets false; preset = tuned sets the tuned value (ideal true, realistic true, realistic_cab_accelerometer true); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- 28 -->
+    <ScalarVariable name="b0" valueReference="19" description="Nominal input gain of the ADRC (Eqs. 17-18; negative: the force acts -F on the seat); nonzero. Overridden: preset = paper sets b0 = -1/m_s; preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="-0.1" unit="1/kg"/>
+    </ScalarVariable>
+    <!-- 29 -->
+    <ScalarVariable name="sh_add_crossover" valueReference="20" description="Crossover alpha of the mixed skyhook-ADD law: skyhook where |d2z_s/dt2| &lt;= alpha |dz_s/dt|, ADD elsewhere. Overridden: preset = paper sets sh_add_crossover = 20; preset = tuned sets the tuned value (ideal sh_add_crossover = 58.876025, realistic sh_add_crossover = 58.876025, realistic_cab_accelerometer sh_add_crossover = 58.876025); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="58.876025" unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 30 -->
+    <ScalarVariable name="m_b" valueReference="21" description="Plant model of the model-based laws and b0 (Eq. 1, Table 3): driver mass" causality="parameter" variability="fixed" initial="exact">
+      <Real start="80" unit="kg" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 31 -->
+    <ScalarVariable name="k_b" valueReference="22" description="Plant model: driver (cushion) stiffness" causality="parameter" variability="fixed" initial="exact">
+      <Real start="102000" unit="N/m" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 32 -->
+    <ScalarVariable name="c_b" valueReference="23" description="Plant model: driver (cushion) damping" causality="parameter" variability="fixed" initial="exact">
+      <Real start="560" unit="N.s/m" min="0"/>
+    </ScalarVariable>
+    <!-- 33 -->
+    <ScalarVariable name="m_s" valueReference="24" description="Plant model: seat mass (with preset = paper also b0 = -1/m_s)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10" unit="kg" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 34 -->
+    <ScalarVariable name="k_s" valueReference="25" description="Plant model: seat suspension stiffness between seat and cab" causality="parameter" variability="fixed" initial="exact">
+      <Real start="13160" unit="N/m" min="0"/>
+    </ScalarVariable>
+    <!-- 35 -->
+    <ScalarVariable name="m_c" valueReference="26" description="Plant model: cab mass" causality="parameter" variability="fixed" initial="exact">
+      <Real start="205" unit="kg" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 36 -->
+    <ScalarVariable name="k_c" valueReference="27" description="Plant model: cab mount stiffness on the road" causality="parameter" variability="fixed" initial="exact">
+      <Real start="20135" unit="N/m" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 37 -->
+    <ScalarVariable name="c_c" valueReference="28" description="Plant model: cab mount damping on the road" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1750" unit="N.s/m" min="0"/>
+    </ScalarVariable>
+    <!-- 38 -->
+    <ScalarVariable name="lqr_q_stroke" valueReference="29" description="Clipped-optimal LQR: weight of the stroke x^2 against the driver acceleration^2. Overridden: preset = paper sets lqr_q_stroke = 10000; preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="10000" unit="1/s4" min="1e-12"/>
+    </ScalarVariable>
+    <!-- 39 -->
+    <ScalarVariable name="lqr_r_force" valueReference="30" description="Clipped-optimal LQR: weight of the force F^2 against the driver acceleration^2. Overridden: preset = paper sets lqr_r_force = 0.000001; preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-6" unit="1/kg2" min="1e-18"/>
+    </ScalarVariable>
+    <!-- 40 -->
+    <ScalarVariable name="r_x" valueReference="31" description="Kalman filter: variance of the seat displacement noise (0 = exact measurement)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m2" min="0"/>
+    </ScalarVariable>
+    <!-- 41 -->
+    <ScalarVariable name="r_v" valueReference="32" description="Kalman filter: variance of the seat velocity noise" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m2/s2" min="0"/>
+    </ScalarVariable>
+    <!-- 42 -->
+    <ScalarVariable name="r_a" valueReference="33" description="Kalman filter: variance of the seat (and cab) acceleration noise" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0" unit="m2/s4" min="0"/>
+    </ScalarVariable>
+    <!-- 43 -->
+    <ScalarVariable name="q" valueReference="34" description="Kalman filter: intensity of the white-jerk process noise of the seat" causality="parameter" variability="fixed" initial="exact">
+      <Real start="100" unit="m2/s5" min="1e-12"/>
+    </ScalarVariable>
     <!-- 44 -->
-    <ScalarVariable name="inverse_model" valueReference="0" description="Inverse model of the ADRC + ANFIS strategies: empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json in resources/); else a file name in resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="accel_highpass" valueReference="35" description="Realistic sensors: cut-off of the high-pass that removes the accelerometers' bias" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3" unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 45 -->
+    <ScalarVariable name="r_stroke" valueReference="36" description="Realistic sensors: variance of the stroke-sensor noise (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4e-10" unit="m2" min="0"/>
+    </ScalarVariable>
+    <!-- 46 -->
+    <ScalarVariable name="q_stroke" valueReference="37" description="Realistic sensors: white-jerk intensity of the stroke's kinematic model" causality="parameter" variability="fixed" initial="exact">
+      <Real start="100" unit="m2/s5" min="1e-12"/>
+    </ScalarVariable>
+    <!-- 47 -->
+    <ScalarVariable name="pseudo_r_x" valueReference="38" description="Realistic sensors: variance of the zero pseudo-measurement that bounds the integrated seat displacement" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0009" unit="m2" min="1e-18"/>
+    </ScalarVariable>
+    <!-- 48 -->
+    <ScalarVariable name="pseudo_r_v" valueReference="39" description="Realistic sensors: variance of the zero pseudo-measurement that bounds the integrated seat velocity" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.04" unit="m2/s2" min="1e-18"/>
+    </ScalarVariable>
+    <!-- 49 -->
+    <ScalarVariable name="mpc_horizon" valueReference="40" description="MPC: prediction horizon (at most 100 intervals)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3" unit="s" min="0.001"/>
+    </ScalarVariable>
+    <!-- 50 -->
+    <ScalarVariable name="mpc_interval" valueReference="41" description="MPC: interval over which each predicted force is held" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.01" unit="s" min="0.0001"/>
+    </ScalarVariable>
+    <!-- 51 -->
+    <ScalarVariable name="mpc_q_stroke" valueReference="42" description="MPC: weight of the stroke x^2 against the driver acceleration^2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="10000" unit="1/s4" min="0"/>
+    </ScalarVariable>
+    <!-- 52 -->
+    <ScalarVariable name="mpc_r_force" valueReference="43" description="MPC: weight of the force F^2 against the driver acceleration^2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-7" unit="1/kg2" min="1e-15"/>
+    </ScalarVariable>
+    <!-- 53 -->
+    <ScalarVariable name="mpc_r_rate" valueReference="44" description="MPC: weight of the change of force between intervals (dF)^2 against the driver acceleration^2" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-7" unit="1/kg2" min="0"/>
+    </ScalarVariable>
+    <!-- 54 -->
+    <ScalarVariable name="mpc_road_intensity" valueReference="45" description="MPC's Kalman filter: intensity of the white road velocity (ISO 8608 class D at 1 m/s: about 2e-4)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0004" unit="m2/s" min="1e-12"/>
+    </ScalarVariable>
+    <!-- 55 -->
+    <ScalarVariable name="mpc_force_intensity" valueReference="46" description="MPC's Kalman filter: intensity of the white error of the damper force it assumes" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4" unit="N2.s" min="0"/>
+    </ScalarVariable>
+    <!-- 56 -->
+    <ScalarVariable name="mpc_r_acceleration" valueReference="47" description="MPC's Kalman filter: least variance of a measured acceleration (r_a is added)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="m2/s4" min="1e-12"/>
+    </ScalarVariable>
+    <!-- 57 -->
+    <ScalarVariable name="mpc_r_velocity" valueReference="48" description="MPC's Kalman filter: least variance of a measured velocity (r_v is added)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-8" unit="m2/s2" min="1e-16"/>
+    </ScalarVariable>
+    <!-- 58 -->
+    <ScalarVariable name="mpc_r_stroke" valueReference="49" description="MPC's Kalman filter: least variance of the measured stroke (r_stroke is added with realistic sensors)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10" unit="m2" min="1e-16"/>
+    </ScalarVariable>
+    <!-- 59 -->
+    <ScalarVariable name="mpc_inverse" valueReference="6" description="MPC: the inverse that turns its force into a current (exact, or an ANFIS model of resources/)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="MpcInverse" start="0"/>
+    </ScalarVariable>
+    <!-- 60 -->
+    <ScalarVariable name="inverse_model" valueReference="0" description="Inverse model of a strategy that reads one: empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json in resources/); else a file name in resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
+    </ScalarVariable>
+    <!-- 61 -->
+    <ScalarVariable name="I_max_in_use" valueReference="50" description="The value of I_max in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="A" min="1e-6"/>
+    </ScalarVariable>
+    <!-- 62 -->
+    <ScalarVariable name="reference_in_use" valueReference="7" description="The value of reference in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Enumeration declaredType="Reference"/>
+    </ScalarVariable>
+    <!-- 63 -->
+    <ScalarVariable name="omega_o_in_use" valueReference="51" description="The value of omega_o in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 64 -->
+    <ScalarVariable name="k_p_in_use" valueReference="52" description="The value of k_p in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/s2" min="0"/>
+    </ScalarVariable>
+    <!-- 65 -->
+    <ScalarVariable name="k_d_in_use" valueReference="53" description="The value of k_d in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/s" min="0"/>
+    </ScalarVariable>
+    <!-- 66 -->
+    <ScalarVariable name="disturbance_gain_in_use" valueReference="54" description="The value of disturbance_gain in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1" min="0"/>
+    </ScalarVariable>
+    <!-- 67 -->
+    <ScalarVariable name="washout_cutoff_in_use" valueReference="55" description="The value of washout_cutoff in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 68 -->
+    <ScalarVariable name="saturation_aware_in_use" valueReference="2" description="The value of saturation_aware in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 69 -->
+    <ScalarVariable name="b0_in_use" valueReference="56" description="The value of b0 in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/kg"/>
+    </ScalarVariable>
+    <!-- 70 -->
+    <ScalarVariable name="sh_add_crossover_in_use" valueReference="57" description="The value of sh_add_crossover in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 71 -->
+    <ScalarVariable name="lqr_q_stroke_in_use" valueReference="58" description="The value of lqr_q_stroke in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/s4" min="1e-12"/>
+    </ScalarVariable>
+    <!-- 72 -->
+    <ScalarVariable name="lqr_r_force_in_use" valueReference="59" description="The value of lqr_r_force in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/kg2" min="1e-18"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -249,12 +374,28 @@
       <Unknown index="8" dependencies="1 2 3 4 5 6"/>
       <Unknown index="9" dependencies="1 2 3 4 6"/>
       <Unknown index="10" dependencies="1 2 3 4 6"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="7"/>
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

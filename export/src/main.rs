@@ -188,17 +188,52 @@ fn absolute(p: PathBuf) -> PathBuf {
     }
 }
 
+/// Rewrites `modelDescription/<id>.xml` and the variable tables of the README (each the table
+/// that follows the heading `## <id> variables`) from the code.
 fn update_model_descriptions() -> Result<()> {
+    let root = export::workspace_root();
+    let readme_path = root.join("README.md");
+    let mut readme = std::fs::read_to_string(&readme_path).context("reading README.md")?;
     for entry in &mr_seat_fmu::MODELS {
         let info = (entry.info)();
-        let md = export::workspace_root()
+        let md = root
             .join("modelDescription")
             .join(format!("{}.xml", info.identifier));
         std::fs::write(&md, export::model_description(info))
             .with_context(|| format!("writing {}", md.display()))?;
         println!("wrote {}", md.display());
+        readme = replace_table(
+            &readme,
+            info.identifier,
+            &fmi2_slave::docs::variables_markdown(info),
+        )?;
     }
+    std::fs::write(&readme_path, readme).context("writing README.md")?;
+    println!("wrote {}", readme_path.display());
     Ok(())
+}
+
+/// `readme` with the table after `## <id> variables` replaced by `table`.
+fn replace_table(readme: &str, id: &str, table: &str) -> Result<String> {
+    let heading = format!("## {id} variables\n");
+    let at = readme
+        .find(&heading)
+        .with_context(|| format!("README.md has no heading '## {id} variables'"))?;
+    let start = at
+        + readme[at..]
+            .find("\n| name |")
+            .with_context(|| format!("README.md: no variable table under '## {id} variables'"))?
+        + 1;
+    let len = readme[start..]
+        .split_inclusive('\n')
+        .take_while(|l| l.starts_with('|'))
+        .map(str::len)
+        .sum::<usize>();
+    Ok(format!(
+        "{}{table}{}",
+        &readme[..start],
+        &readme[start + len..]
+    ))
 }
 
 fn pack(cli: Cli) -> Result<()> {

@@ -62,6 +62,9 @@ pub struct TuneArgs {
     out: PathBuf,
 }
 
+/// The controller parameter that selects a preset; tuning runs with `none`.
+const PRESET: &str = "preset";
+
 /// A tuned parameter and its box.
 struct Param {
     name: String,
@@ -219,7 +222,7 @@ pub fn run(a: TuneArgs) -> Result<()> {
     let controller = Fmu::load(&a.controller)?;
     check_version(&damper)?;
     check_version(&controller)?;
-    let fixed = a
+    let mut fixed = a
         .set
         .iter()
         .map(|s| {
@@ -229,6 +232,17 @@ pub fn run(a: TuneArgs) -> Result<()> {
             controller.assignment(n.trim(), v)
         })
         .collect::<Result<Vec<_>>>()?;
+    // The tuned parameters are used as written: no preset may override them.
+    if controller.variable(PRESET).is_ok() {
+        let none = controller.assignment(PRESET, "none")?;
+        match fixed.iter().find(|f| f.name == PRESET) {
+            Some(f) if *f != none => bail!(
+                "--set preset: tuning writes parameters that a preset overrides; tune with preset = none (what tune sets by itself)"
+            ),
+            Some(_) => {}
+            None => fixed.insert(0, none),
+        }
+    }
     for p in &params {
         controller.real_assignment(&p.name, p.lower)?;
         if fixed.iter().any(|f| f.name == p.name) {

@@ -38,10 +38,7 @@ fn sample(k: usize) -> [f64; 5] {
 }
 
 fn direct(strategy: Strategy, model: Option<anfis::Anfis>, steps: usize) -> f64 {
-    let p = ControllerParams {
-        strategy,
-        ..ControllerParams::preset(Preset::Tuned)
-    };
+    let p = ControllerParams::with(Preset::Tuned, strategy);
     let mut c = SeatController::new(p, model).unwrap();
     let start = Instant::now();
     let mut sum = 0.0;

@@ -295,17 +295,37 @@ impl Instance {
         )
     }
 
-    /// Configure the model from the current values (initialisation), or say which value is wrong.
+    /// Configure the model from the current values (initialisation), or say which value is wrong;
+    /// `Ok(true)` when something was warned about.
     fn configure(&mut self) -> Result<bool, String> {
         let mut log = ModelLog {
             logger: &self.log,
             warned: false,
         };
         self.model
-            .initialize(&self.values, &self.experiment, &mut log)
+            .initialize(&mut self.values, &self.experiment, &mut log)
             .map_err(|e| e.to_string())?;
-        let warned = log.warned;
-        self.model.compute_outputs(&mut self.values);
+        let outcome = self
+            .model
+            .compute_outputs(&mut self.values, &mut log)
+            .map_err(|e| e.message().to_owned())?;
+        let warned = log.warned || outcome == Outcome::Warning;
+        self.check_outputs()?;
+        self.outputs_stale = false;
+        Ok(warned)
+    }
+
+    /// The outputs for the present inputs (direct feedthrough); `Ok(true)` when the model warned.
+    fn compute_outputs(&mut self) -> Result<bool, String> {
+        let mut log = ModelLog {
+            logger: &self.log,
+            warned: false,
+        };
+        let outcome = self
+            .model
+            .compute_outputs(&mut self.values, &mut log)
+            .map_err(|e| e.message().to_owned())?;
+        let warned = log.warned || outcome == Outcome::Warning;
         self.check_outputs()?;
         self.outputs_stale = false;
         Ok(warned)
@@ -363,20 +383,16 @@ impl Instance {
         }
     }
 
-    /// Recompute outputs when inputs changed since the last computation (direct feedthrough).
-    fn refresh_outputs(&mut self) -> Result<(), String> {
+    /// Recompute outputs when inputs changed since the last computation (direct feedthrough);
+    /// `Ok(true)` when the model warned.
+    fn refresh_outputs(&mut self) -> Result<bool, String> {
         if !self.outputs_stale {
-            return Ok(());
+            return Ok(false);
         }
         match self.phase {
-            Phase::InitializationMode => self.configure().map(|_| ()),
-            Phase::StepComplete | Phase::StepFailed | Phase::Terminated => {
-                self.model.compute_outputs(&mut self.values);
-                self.check_outputs()?;
-                self.outputs_stale = false;
-                Ok(())
-            }
-            _ => Ok(()),
+            Phase::InitializationMode => self.configure(),
+            Phase::StepComplete | Phase::StepFailed | Phase::Terminated => self.compute_outputs(),
+            _ => Ok(false),
         }
     }
 
@@ -403,14 +419,15 @@ impl Instance {
         if let Err(e) = self.check_vrs(api, T::TYPE, vrs) {
             return self.fail(Status::Error, &e);
         }
-        if let Err(e) = self.refresh_outputs() {
-            return self.fail(Status::Error, &format!("{api}: {e}"));
-        }
+        let warned = match self.refresh_outputs() {
+            Ok(w) => w,
+            Err(e) => return self.fail(Status::Error, &format!("{api}: {e}")),
+        };
         let store = T::store(&mut self.values);
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = to(store[vr as usize]);
         }
-        Status::Ok
+        if warned { Status::Warning } else { Status::Ok }
     }
 
     pub(crate) fn get_strings(&mut self, api: &str, vrs: &[u32]) -> Result<(), Status> {
@@ -496,7 +513,6 @@ impl Instance {
             for (&vr, &val) in vrs.iter().zip(vals) {
                 if let Ok(x) = to(val) {
                     x.put(values, vr as usize);
-                    values.mark_set(T::TYPE, vr as usize);
                 }
             }
         };
@@ -616,19 +632,24 @@ impl Instance {
         let v = &s.frame.values;
         if BaseType::ALL
             .iter()
-            .any(|&t| v.len(t) != Some(self.info.count(t)))
+            .any(|&t| v.len(t) != self.info.count(t))
         {
             return self.fail(
                 Status::Error,
                 "fmi2SetFMUstate: the state's variable counts do not match this model",
             );
         }
-        for var in self.info.variables {
+        // What the importer can write is checked; outputs and calculated parameters are the model's.
+        let written = |v: &Variable| {
+            !matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        };
+        for var in self.info.variables.iter().filter(|v| written(v)) {
             let i = var.vr as usize;
             let bad = match var.kind {
-                Kind::Real { .. } if var.causality != Causality::Output => {
-                    <f64 as Scalar>::check(var, v.real[i]).err()
-                }
+                Kind::Real { .. } => <f64 as Scalar>::check(var, v.real[i]).err(),
                 Kind::Integer { .. } | Kind::Enumeration { .. } => {
                     <i32 as Scalar>::check(var, v.integer[i]).err()
                 }

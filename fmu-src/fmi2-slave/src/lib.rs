@@ -9,7 +9,7 @@
 //! [`xml::model_description`] and [`docs::index_html`] generate the modelDescription.xml and the
 //! documentation from the same table. [`variable_table!`] builds such a table from one list, numbering
 //! the value references and defining a typed [`Var`] per variable; enumerated variables use a
-//! [`SimpleType`]; [`Values::is_set`] tells the model which values the importer set; models refuse
+//! [`SimpleType`]; a model sees values only (never which were written), and refuses
 //! values with a [`ConfigError`] naming the FMU variable.
 
 pub mod docs;

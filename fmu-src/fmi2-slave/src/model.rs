@@ -5,17 +5,15 @@ use std::path::PathBuf;
 
 use crate::variables::{BaseType, Kind, ModelInfo};
 
-/// The current values of all variables, indexed by value reference within each base type, and which
-/// of them the importer set.
+/// The current values of all variables, indexed by value reference within each base type. Which of
+/// them the importer wrote is not kept: a model's behaviour depends on values alone (a parameter's
+/// start value is its value when nobody writes it).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Values {
     pub real: Vec<f64>,
     pub integer: Vec<i32>,
     pub boolean: Vec<bool>,
     pub string: Vec<String>,
-    /// Per base type (indexed by `BaseType as usize`) and value reference: set through an `fmi2Set…`
-    /// call since instantiation or the last `fmi2Reset`.
-    set: [Vec<bool>; 4],
 }
 
 impl Values {
@@ -26,7 +24,6 @@ impl Values {
             integer: vec![0; info.count(BaseType::Integer)],
             boolean: vec![false; info.count(BaseType::Boolean)],
             string: vec![String::new(); info.count(BaseType::String)],
-            set: BaseType::ALL.map(|t| vec![false; info.count(t)]),
         };
         for var in info.variables {
             let i = var.vr as usize;
@@ -42,25 +39,14 @@ impl Values {
         v
     }
 
-    /// Whether the importer set the variable of type `t` with value reference `vr` (any `fmi2Set…`
-    /// since instantiation or the last `fmi2Reset`, whatever the value); false for an unknown one.
-    pub fn is_set(&self, t: BaseType, vr: usize) -> bool {
-        self.set[t as usize].get(vr).copied().unwrap_or(false)
-    }
-
-    pub(crate) fn mark_set(&mut self, t: BaseType, vr: usize) {
-        self.set[t as usize][vr] = true;
-    }
-
-    /// The number of variables of type `t` these values hold (and track).
-    pub(crate) fn len(&self, t: BaseType) -> Option<usize> {
-        let n = match t {
+    /// The number of variables of type `t` these values hold.
+    pub(crate) fn len(&self, t: BaseType) -> usize {
+        match t {
             BaseType::Real => self.real.len(),
             BaseType::Integer => self.integer.len(),
             BaseType::Boolean => self.boolean.len(),
             BaseType::String => self.string.len(),
-        };
-        (self.set[t as usize].len() == n).then_some(n)
+        }
     }
 }
 
@@ -178,10 +164,11 @@ pub trait Model: Send + Sized + 'static {
     fn instantiate(ctx: &InstanceContext, values: &Values) -> Result<Self, ConfigError>;
 
     /// (Re)configure from the current values when initialisation ends (and when initial outputs are
-    /// read during initialisation). Cross-checks of parameters belong here; the error names the variable.
+    /// read during initialisation), and write the calculated parameters. Cross-checks of parameters
+    /// belong here; the error names the variable.
     fn initialize(
         &mut self,
-        values: &Values,
+        values: &mut Values,
         experiment: &Experiment,
         log: &mut dyn Log,
     ) -> Result<(), ConfigError>;
@@ -189,8 +176,13 @@ pub trait Model: Send + Sized + 'static {
     /// Tunable parameters changed between steps. On error the model must be unchanged.
     fn parameters_changed(&mut self, values: &Values) -> Result<(), ConfigError>;
 
-    /// Write the outputs for the present state and inputs (direct feedthrough).
-    fn compute_outputs(&mut self, values: &mut Values);
+    /// Write the outputs for the present state and inputs (direct feedthrough). An error fails the
+    /// `fmi2Get…` call that asked for them; a warning is logged and returned with it.
+    fn compute_outputs(
+        &mut self,
+        values: &mut Values,
+        log: &mut dyn Log,
+    ) -> Result<Outcome, ModelError>;
 
     /// Advance from `t` to `t + h` with the inputs in `values`, then write the outputs at `t + h`.
     /// On error the model's state must be unchanged.

@@ -12,12 +12,13 @@ use crate::variables::ModelInfo;
 pub(crate) trait DynModel: Send {
     fn initialize(
         &mut self,
-        v: &Values,
+        v: &mut Values,
         e: &Experiment,
         log: &mut dyn Log,
     ) -> Result<(), ConfigError>;
     fn parameters_changed(&mut self, v: &Values) -> Result<(), ConfigError>;
-    fn compute_outputs(&mut self, v: &mut Values);
+    fn compute_outputs(&mut self, v: &mut Values, log: &mut dyn Log)
+    -> Result<Outcome, ModelError>;
     fn do_step(
         &mut self,
         v: &mut Values,
@@ -34,7 +35,7 @@ pub(crate) trait DynModel: Send {
 impl<M: Model> DynModel for M {
     fn initialize(
         &mut self,
-        v: &Values,
+        v: &mut Values,
         e: &Experiment,
         log: &mut dyn Log,
     ) -> Result<(), ConfigError> {
@@ -43,8 +44,12 @@ impl<M: Model> DynModel for M {
     fn parameters_changed(&mut self, v: &Values) -> Result<(), ConfigError> {
         Model::parameters_changed(self, v)
     }
-    fn compute_outputs(&mut self, v: &mut Values) {
-        Model::compute_outputs(self, v)
+    fn compute_outputs(
+        &mut self,
+        v: &mut Values,
+        log: &mut dyn Log,
+    ) -> Result<Outcome, ModelError> {
+        Model::compute_outputs(self, v, log)
     }
     fn do_step(
         &mut self,

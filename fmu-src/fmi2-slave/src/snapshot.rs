@@ -1,6 +1,6 @@
 //! FMU states (`fmi2GetFMUstate` & co.) and their serialized form.
 //!
-//! Byte format, version 2 (little endian):
+//! Byte format, version 3 (little endian):
 //! `magic "FMI2SNAP"` · `u16 format version` · `u16 guid length` · guid (UTF-8) ·
 //! `u32 frame length` · frame (postcard: phase, time, values with their set flags, experiment) ·
 //! `u32 model length` · model state (postcard of the model's `State`) · `u32 CRC-32 of all before`.
@@ -16,7 +16,7 @@ use crate::model::{Experiment, Values};
 use crate::registry::DynModel;
 
 const MAGIC: &[u8; 8] = b"FMI2SNAP";
-pub const FORMAT_VERSION: u16 = 2;
+pub const FORMAT_VERSION: u16 = 3;
 /// Marks a live `StateBox`; cleared when it is freed.
 pub(crate) const LIVE_STATE: u64 = 0x4d52_5345_4154_5354;
 

@@ -139,11 +139,6 @@ impl<T: Stored> Var<T> {
     pub const fn index(self) -> usize {
         self.vr as usize
     }
-
-    /// Whether the importer set this variable (see [`Values::is_set`]).
-    pub fn is_set(self, v: &Values) -> bool {
-        v.is_set(T::TYPE, self.index())
-    }
 }
 
 /// The storage types read and written by value (all but `String`).
@@ -198,7 +193,7 @@ impl Var<String> {
 /// let mut v = Values::start(&INFO);
 /// let u = vr::U.get(&v);
 /// vr::Y.set(&mut v, 2.0 * u);
-/// assert!(vr::ON.get(&v) && !vr::T.is_set(&v));
+/// assert!(vr::ON.get(&v) && vr::T.get(&v) == 1.0);
 /// ```
 ///
 /// A Rust type that is not the variable's storage type does not compile:

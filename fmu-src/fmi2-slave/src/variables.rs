@@ -257,6 +257,14 @@ impl Variable {
         self.initial = Some(Initial::Exact);
         self
     }
+    /// A value the model computes from the parameters at initialisation (readable, not writable).
+    #[must_use]
+    pub const fn calculated_parameter(mut self) -> Self {
+        self.causality = Causality::CalculatedParameter;
+        self.variability = Variability::Fixed;
+        self.initial = Some(Initial::Calculated);
+        self
+    }
     /// Let NaN/Inf through to the model (which must handle them, e.g. hold its last estimate).
     #[must_use]
     pub const fn accept_non_finite(mut self) -> Self {

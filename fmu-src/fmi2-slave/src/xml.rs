@@ -254,9 +254,20 @@ pub(crate) fn write(info: &ModelInfo, guid: &str, tool_version: &str) -> String 
             );
         }
         let _ = writeln!(x, "    </Outputs>");
-        // Initial unknowns without a dependency list: they may depend on every known (parameters too).
+    }
+    // The outputs and the calculated parameters (initial = calculated), without a dependency
+    // list: they may depend on every known (parameters too).
+    let initial: Vec<usize> = (0..info.variables.len())
+        .filter(|&i| {
+            let v = &info.variables[i];
+            v.causality == Causality::Output
+                || (v.causality == Causality::CalculatedParameter
+                    && v.initial == Some(Initial::Calculated))
+        })
+        .collect();
+    if !initial.is_empty() {
         let _ = writeln!(x, "    <InitialUnknowns>");
-        for &i in &outputs {
+        for &i in &initial {
             let _ = writeln!(x, r#"      <Unknown index="{}"/>"#, i + 1);
         }
         let _ = writeln!(x, "    </InitialUnknowns>");

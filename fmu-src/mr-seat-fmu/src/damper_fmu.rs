@@ -261,7 +261,7 @@ impl Model for DamperFmu {
 
     fn initialize(
         &mut self,
-        v: &Values,
+        v: &mut Values,
         _: &Experiment,
         _: &mut dyn Log,
     ) -> Result<(), ConfigError> {
@@ -278,9 +278,10 @@ impl Model for DamperFmu {
             .map_err(|e| config_error(&e))
     }
 
-    fn compute_outputs(&mut self, v: &mut Values) {
+    fn compute_outputs(&mut self, v: &mut Values, _: &mut dyn Log) -> Result<Outcome, ModelError> {
         let (x, xv, i) = Self::inputs(v);
         self.write_outputs(v, x, xv, i);
+        Ok(Outcome::Ok)
     }
 
     fn do_step(

@@ -213,7 +213,7 @@ impl Model for SeatCabFmu {
 
     fn initialize(
         &mut self,
-        v: &Values,
+        v: &mut Values,
         e: &Experiment,
         _: &mut dyn Log,
     ) -> Result<(), ConfigError> {
@@ -234,18 +234,9 @@ impl Model for SeatCabFmu {
         Ok(())
     }
 
-    fn compute_outputs(&mut self, v: &mut Values) {
-        let p = &self.plant;
-        let x = p.state().x;
-        let [driver, seat, cab] = p.accelerations();
-        vr::SEAT_DISPLACEMENT.set(v, x[1]);
-        vr::SEAT_VELOCITY.set(v, x[4]);
-        vr::SEAT_ACCELERATION.set(v, seat);
-        vr::STROKE.set(v, p.stroke());
-        vr::STROKE_VELOCITY.set(v, p.stroke_velocity());
-        vr::DRIVER_ACCELERATION.set(v, driver);
-        vr::CAB_ACCELERATION.set(v, cab);
-        vr::BASE_DISPLACEMENT.set(v, p.state().z0);
+    fn compute_outputs(&mut self, v: &mut Values, _: &mut dyn Log) -> Result<Outcome, ModelError> {
+        self.write_outputs(v);
+        Ok(Outcome::Ok)
     }
 
     fn do_step(
@@ -264,7 +255,7 @@ impl Model for SeatCabFmu {
         };
         self.plant
             .step(vr::DAMPER_FORCE.get(v), z0_start, z0_end, h);
-        self.compute_outputs(v);
+        self.write_outputs(v);
         Ok(Outcome::Ok)
     }
 
@@ -289,5 +280,22 @@ impl Model for SeatCabFmu {
         fmu.plant.set_state(s.plant);
         *self = fmu;
         Ok(())
+    }
+}
+
+impl SeatCabFmu {
+    /// The outputs of the present state.
+    fn write_outputs(&self, v: &mut Values) {
+        let p = &self.plant;
+        let x = p.state().x;
+        let [driver, seat, cab] = p.accelerations();
+        vr::SEAT_DISPLACEMENT.set(v, x[1]);
+        vr::SEAT_VELOCITY.set(v, x[4]);
+        vr::SEAT_ACCELERATION.set(v, seat);
+        vr::STROKE.set(v, p.stroke());
+        vr::STROKE_VELOCITY.set(v, p.stroke_velocity());
+        vr::DRIVER_ACCELERATION.set(v, driver);
+        vr::CAB_ACCELERATION.set(v, cab);
+        vr::BASE_DISPLACEMENT.set(v, p.state().z0);
     }
 }

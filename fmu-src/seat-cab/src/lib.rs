@@ -11,5 +11,5 @@ mod plant;
 mod road;
 
 pub use params::{ParamError, PlantParams};
-pub use plant::{Plant, PlantState};
+pub use plant::{Plant, PlantState, continuous_matrices};
 pub use road::{Bump, Road, RoadError, RoadSpec, psd_level};

@@ -115,7 +115,7 @@ impl Plant {
 }
 
 /// Eq. 2: `Ẋ = A X + B U`, `U = [z_0, ż_0, F]`, from Eq. 1 `M q̈ + C q̇ + K q = E u`.
-fn continuous_matrices(p: &PlantParams) -> (Mat6, SMatrix<f64, 6, 3>) {
+pub fn continuous_matrices(p: &PlantParams) -> (Mat6, SMatrix<f64, 6, 3>) {
     let m = [p.m_b, p.m_s, p.m_c];
     let k = [
         [p.k_b, -p.k_b, 0.0],

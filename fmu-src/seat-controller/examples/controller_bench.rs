@@ -82,9 +82,9 @@ fn main() {
                 r_x: 1e-8,
                 r_v: 1e-4,
                 r_a: 1e-2,
-                ..KalmanParams::default()
+                ..ControllerParams::DEFAULTS.kalman
             },
-            ..ControllerParams::preset(preset)
+            ..ControllerParams::with(preset, strategy)
         };
         let mut best = f64::INFINITY;
         let mut mean_current = 0.0;

@@ -3,13 +3,12 @@
 
 use crate::adrc::{Adrc, washout};
 use crate::error::{ControllerError, StateError, StepError, Warning};
-use crate::inverse::{Tolerances, exact_current};
-use crate::laws::{Motion, OnOff, clipped_optimal};
+use crate::law::{Law, Memory, Situation};
 use crate::leso::Leso;
 use crate::limiter::limit;
-use crate::lqr::Lqr;
-use crate::params::{ControllerParams, Reference, Strategy};
+use crate::params::{ControllerParams, Reference, Sensors};
 use crate::sensing::{Estimate, Observation, first_non_finite, observe};
+use crate::strategy::Strategy;
 use anfis::Anfis;
 use mr_damper::{DamperState, MrDamper, SolverSettings};
 use serde::{Deserialize, Serialize};
@@ -47,6 +46,10 @@ pub struct Output {
     pub disturbance_estimate: f64,
     /// Set when the step had to hold or restart something; see [`Warning`].
     pub warning: Option<Warning>,
+    /// Samples at which the law fell back to its simpler rule since the start (a running count).
+    pub fallbacks: u64,
+    /// Samples that came with a [`Warning`] since the start, this one included.
+    pub warnings: u64,
 }
 
 /// Filter and observer estimates after a good measurement.
@@ -57,8 +60,6 @@ struct Estimates {
     leso: [f64; 3],
     /// The washout reference `r` \[m\] (follows `z1` whatever the reference in use).
     reference: f64,
-    /// Strategy 9: the driver estimate `(z_b − z_s, ż_b)` \[m, m/s\].
-    driver: [f64; 2],
     /// Estimated stroke \[m\] and stroke velocity [m/s] of that measurement (the damper-model
     /// copy is advanced from them at the next good step).
     stroke: f64,
@@ -79,21 +80,11 @@ pub struct ControllerState {
     force_command: f64,
     /// The exact inverse's damper-model copy.
     damper: DamperState,
-}
-
-/// How a strategy turns the estimates and the force command into a current.
-#[derive(Clone, Debug)]
-enum Rule {
-    /// Strategies 0 and 1: a constant current \[A\].
-    Constant(f64),
-    /// Strategies 2, 7, 8.
-    OnOff(OnOff),
-    /// Strategies 3–5.
-    Anfis(Anfis),
-    /// Strategy 6.
-    Exact,
-    /// Strategy 9.
-    Lqr(Box<Lqr>),
+    /// The law's own state.
+    law: Memory,
+    /// Samples at which the law fell back, and samples with a warning (running counts).
+    fallbacks: u64,
+    warnings: u64,
 }
 
 /// The controller of the SeatController FMU (the paper's Sect. 4, Fig. 10).
@@ -126,44 +117,34 @@ enum Rule {
 pub struct SeatController {
     params: ControllerParams,
     b0: f64,
-    rule: Rule,
+    law: Box<dyn Law>,
     leso: Leso,
     adrc: Adrc,
-    /// Bounds for the limiter, quasi-static forces and, for strategy 6, the model copy.
+    /// Bounds for the limiter, quasi-static forces and, for a law that asks for it, the model copy.
     model: MrDamper,
     state: ControllerState,
 }
 
 impl SeatController {
-    /// A controller at rest. `inverse` is the ANFIS model of strategies 3–5 (required there,
-    /// ignored otherwise); it must have 4 inputs.
-    pub fn new(params: ControllerParams, inverse: Option<Anfis>) -> Result<Self, ControllerError> {
+    /// A controller at rest with the parameters `written` (the preset applied, [`ControllerParams::in_use`]).
+    /// `inverse` is the ANFIS model of a strategy that reads one (required there, ignored
+    /// otherwise); it must have 4 inputs.
+    pub fn new(written: ControllerParams, inverse: Option<Anfis>) -> Result<Self, ControllerError> {
+        let params = written.in_use();
         params.validate()?;
-        let strategy = params.strategy;
         if let Some(model) = &inverse {
             let found = model.structure().n_inputs();
             if found != crate::INVERSE_INPUTS {
                 return Err(ControllerError::InverseInputs { found });
             }
         }
-        let on_off = OnOff::of(strategy, params.sh_add_crossover);
-        let rule = match (strategy, on_off, inverse) {
-            (Strategy::PassiveSoft, ..) => Rule::Constant(0.0),
-            (Strategy::PassiveConstant, ..) => Rule::Constant(params.i_passive),
-            (Strategy::AdrcExact, ..) => Rule::Exact,
-            (Strategy::LqrClipped, ..) => Rule::Lqr(Box::new(
-                Lqr::new(&params.lqr, params.m_s).map_err(|_| ControllerError::Riccati)?,
-            )),
-            (_, Some(law), _) => Rule::OnOff(law),
-            (_, None, Some(anfis)) => Rule::Anfis(anfis),
-            (_, None, None) => return Err(ControllerError::MissingInverse { strategy }),
-        };
+        let law = (params.strategy.facts().build)(&params, inverse)?;
         let damper = params.damper_params();
         // The coil lag is not compensated: the inverse solves for the coefficient current.
         let model_params = mr_damper::DamperParams { tau: 0.0, ..damper };
         let model = MrDamper::new(model_params, SolverSettings::default())
             .map_err(crate::params::ParamError::Damper)?;
-        let b0 = params.b0();
+        let b0 = params.b0;
         let state = ControllerState {
             estimates: None,
             elapsed: 0.0,
@@ -171,19 +152,22 @@ impl SeatController {
             force_demand: 0.0,
             force_command: 0.0,
             damper: model.state().clone(),
+            law: Memory::zeros(law.memory_len()),
+            fallbacks: 0,
+            warnings: 0,
         };
         Ok(Self {
             params,
             b0,
-            rule,
             leso: Leso::new(params.omega_o, b0),
-            adrc: Adrc::new(params.gains(), params.disturbance_gain, b0),
+            adrc: Adrc::new((params.k_p, params.k_d), params.disturbance_gain, b0),
+            law,
             model,
             state,
         })
     }
 
-    /// The parameters in use.
+    /// The parameters in use (the preset applied).
     pub fn params(&self) -> &ControllerParams {
         &self.params
     }
@@ -203,6 +187,9 @@ impl SeatController {
             force_demand: 0.0,
             force_command: 0.0,
             damper: self.model.state().clone(),
+            law: Memory::zeros(self.law.memory_len()),
+            fallbacks: 0,
+            warnings: 0,
         };
     }
 
@@ -218,7 +205,7 @@ impl SeatController {
     /// the same parameters); the continuation is bit-exact. A snapshot with a non-finite or
     /// out-of-range value is refused, naming it, and the controller is unchanged.
     pub fn set_state(&mut self, s: ControllerState) -> Result<(), StateError> {
-        check_state(&s, self.params.i_max)?;
+        check_state(&s, self.params.i_max, self.law.memory_len())?;
         self.model.set_state(s.damper.clone());
         self.state = s;
         Ok(())
@@ -239,11 +226,11 @@ impl SeatController {
         }
         let previous = self.state.estimates.as_ref().map(|e| &e.observation);
         let observation = observe(previous, m, self.state.elapsed, &self.params);
-        Ok(self.control(h, observation))
+        Ok(self.control(h, observation, m))
     }
 
     /// Steps 2–3 of the type docs on the observation.
-    fn control(&mut self, h: f64, observation: Observation) -> Output {
+    fn control(&mut self, h: f64, observation: Observation, m: &Measurements) -> Output {
         let Estimate {
             seat: [zs, zs_dot, zs_ddot],
             stroke: x,
@@ -251,18 +238,14 @@ impl SeatController {
         } = observation.estimate();
         let elapsed = self.state.elapsed;
         let u_prev = self.state.force_demand;
-        let (z, reference, mut driver) = match &self.state.estimates {
+        let (z, reference) = match &self.state.estimates {
             // Start on the measured motion; z3 = ÿ − b0·u is the total disturbance (Eq. 19).
-            None => (
-                [zs, zs_dot, zs_ddot - self.b0 * u_prev],
-                (zs, 0.0),
-                [0.0, zs_dot],
-            ),
+            None => ([zs, zs_dot, zs_ddot - self.b0 * u_prev], (zs, 0.0)),
             Some(e) => {
                 let mut z = e.leso;
                 self.leso.advance(&mut z, elapsed, u_prev, zs);
                 let r = washout(e.reference, z[0], self.params.washout_cutoff, elapsed);
-                (z, r, e.driver)
+                (z, r)
             }
         };
         let r = match self.params.reference {
@@ -270,55 +253,40 @@ impl SeatController {
             Reference::Washout => reference,
         };
         let command = self.adrc.force_command(&z, r);
-        let i_prev = self.state.current;
-        let i_max = self.params.i_max;
         let demand = limit(command, self.model.force_bounds(x, v));
-        let qs = |model: &MrDamper, i: f64| (i, model.quasi_static_force(x, v, i));
-        let on_off = |model: &MrDamper, on: bool| qs(model, if on { i_max } else { 0.0 });
-        let motion = Motion {
-            seat_velocity: zs_dot,
-            seat_acceleration: zs_ddot,
-            stroke_velocity: v,
-        };
-        let at_bound = self.bound_current(command, demand, x, v);
         let mut saved_model = None;
         let mut warning = None;
-        let (current, demand) = match &mut self.rule {
-            Rule::Constant(i) => qs(&self.model, *i),
-            Rule::OnOff(law) => on_off(&self.model, law.on(&motion)),
-            Rule::Lqr(lqr) => {
-                if self.state.estimates.is_some() {
-                    lqr.advance_driver(&mut driver, elapsed, zs_dot);
-                }
-                let desired = lqr.force(&driver, x, zs_dot);
-                let present = self.model.quasi_static_force(x, v, i_prev);
-                on_off(&self.model, clipped_optimal(desired, present))
-            }
-            // Sect. 3: the inverse's inputs are (x, ẋ, F, I(k−1)).
-            Rule::Anfis(anfis) => {
-                let current = at_bound.unwrap_or_else(|| {
-                    let mut inputs = [x, v, demand, i_prev];
-                    if self.params.saturation_aware {
-                        for (u, r) in inputs.iter_mut().zip(anfis.scaling().ranges()) {
-                            *u = u.clamp(r.min, r.max);
-                        }
-                    }
-                    anfis.eval(&inputs)
-                });
-                (current, demand)
-            }
-            Rule::Exact => {
-                saved_model = Some(self.model.state().clone());
-                warning = self.advance_model(x);
-                let tol = Tolerances {
-                    current: self.params.root_tol_current,
-                    force: self.params.root_tol_force,
+        if self.law.damper_model() {
+            saved_model = Some(self.model.state().clone());
+            warning = self.advance_model(x);
+        }
+        let mut memory = self.state.law;
+        let accelerations = match self.params.sensing.sensors {
+            Sensors::Ideal => [m.seat_acceleration, 0.0],
+            Sensors::Realistic => {
+                let lp = observation.accel_lowpass;
+                let cab = if self.params.sensing.cab_accelerometer {
+                    m.cab_acceleration - lp[1]
+                } else {
+                    0.0
                 };
-                let current = at_bound
-                    .unwrap_or_else(|| exact_current(&self.model, x, v, demand, i_prev, tol));
-                (current, demand)
+                [m.seat_acceleration - lp[0], cab]
             }
         };
+        let situation = Situation {
+            params: &self.params,
+            measured: m,
+            elapsed: self.state.estimates.is_some().then_some(elapsed),
+            seat: [zs, zs_dot, zs_ddot],
+            accelerations,
+            stroke: x,
+            stroke_velocity: v,
+            command,
+            demand,
+            previous_current: self.state.current,
+            damper: &self.model,
+        };
+        let decision = self.law.decide(&situation, &mut memory);
 
         let finite = |s: &[f64]| s.iter().all(|v| v.is_finite());
         let results = [
@@ -327,11 +295,11 @@ impl SeatController {
                 observation.values().all(|(_, v)| v.is_finite()),
             ),
             ("the LESO state", finite(&z)),
-            ("the driver estimate", finite(&driver)),
+            ("the law's state", finite(memory.values())),
             ("the washout reference", reference.0.is_finite()),
             ("the force command", command.is_finite()),
-            ("the force demand", demand.is_finite()),
-            ("the current", current.is_finite()),
+            ("the force demand", decision.demand.is_finite()),
+            ("the current", decision.current.is_finite()),
         ];
         if let Some((quantity, _)) = results.into_iter().find(|(_, ok)| !ok) {
             if let Some(saved) = saved_model {
@@ -339,51 +307,34 @@ impl SeatController {
             }
             return self.hold(h, Warning::NonFiniteResult { quantity });
         }
-        let current = current.clamp(0.0, i_max);
+        let current = decision.current.clamp(0.0, self.params.i_max);
         self.state.estimates = Some(Estimates {
             observation,
             leso: z,
             reference: reference.0,
-            driver,
             stroke: x,
             stroke_velocity: v,
         });
         self.state.elapsed = h;
         self.state.current = current;
-        self.state.force_demand = demand;
+        self.state.force_demand = decision.demand;
         self.state.force_command = command;
+        self.state.law = memory;
+        self.state.fallbacks += u64::from(decision.fallback);
+        self.state.warnings += u64::from(warning.is_some());
         Output {
             current,
-            force_demand: demand,
+            force_demand: decision.demand,
             force_command: command,
             disturbance_estimate: z[2],
             warning,
+            fallbacks: self.state.fallbacks,
+            warnings: self.state.warnings,
         }
     }
 
-    /// With `saturation_aware`, the current of the bound a clipped demand sits on: `I_max` for
-    /// the force reached at `I_max`, 0 A for the one at 0 A (the previous current where the
-    /// two coincide, at zero stroke velocity); `None` when the command is feasible.
-    fn bound_current(&self, command: f64, demand: f64, x: f64, v: f64) -> Option<f64> {
-        if !self.params.saturation_aware || command == demand {
-            return None;
-        }
-        let i_max = self.params.i_max;
-        let (f_off, f_on) = (
-            self.model.quasi_static_force(x, v, 0.0),
-            self.model.quasi_static_force(x, v, i_max),
-        );
-        Some(if f_off == f_on {
-            self.state.current
-        } else if (demand - f_on).abs() <= (demand - f_off).abs() {
-            i_max
-        } else {
-            0.0
-        })
-    }
-
-    /// Strategy 6: brings the damper-model copy to the present, driven over the elapsed time
-    /// by the previous stroke estimates and command (or starts it at rest at stroke `x`).
+    /// Brings the damper-model copy to the present, driven over the elapsed time by the
+    /// previous stroke estimates and command (or starts it at rest at stroke `x`).
     fn advance_model(&mut self, x: f64) -> Option<Warning> {
         let Some(e) = &self.state.estimates else {
             self.model.initialize(x, self.state.current);
@@ -407,6 +358,7 @@ impl SeatController {
     /// The previous command again, the estimates untouched, `h` added to the elapsed time.
     fn hold(&mut self, h: f64, warning: Warning) -> Output {
         self.state.elapsed += h;
+        self.state.warnings += 1;
         let s = &self.state;
         Output {
             current: s.current,
@@ -414,6 +366,8 @@ impl SeatController {
             force_command: s.force_command,
             disturbance_estimate: s.estimates.map_or(0.0, |e| e.leso[2]),
             warning: Some(warning),
+            fallbacks: s.fallbacks,
+            warnings: s.warnings,
         }
     }
 
@@ -432,12 +386,12 @@ impl SeatController {
         };
         let previous = self.state.estimates.as_ref().map(|e| &e.observation);
         let observation = observe(previous, m, self.state.elapsed, &raw);
-        self.control(h, observation)
+        self.control(h, observation, m)
     }
 }
 
 /// Finite values and ranges of a snapshot, naming the first bad one.
-fn check_state(s: &ControllerState, i_max: f64) -> Result<(), StateError> {
+fn check_state(s: &ControllerState, i_max: f64, law_len: usize) -> Result<(), StateError> {
     let d = &s.damper;
     let mut scalars = vec![
         ("elapsed", s.elapsed),
@@ -460,8 +414,6 @@ fn check_state(s: &ControllerState, i_max: f64) -> Result<(), StateError> {
             ("estimates.stroke", e.stroke),
             ("estimates.stroke_velocity", e.stroke_velocity),
             ("estimates.reference", e.reference),
-            ("estimates.driver", e.driver[0]),
-            ("estimates.driver", e.driver[1]),
         ]);
         let names = [
             "estimates.leso.z1",
@@ -471,6 +423,7 @@ fn check_state(s: &ControllerState, i_max: f64) -> Result<(), StateError> {
         scalars.extend(names.into_iter().zip(e.leso));
         scalars.extend(e.observation.values());
     }
+    scalars.extend(s.law.values().iter().map(|&v| ("law", v)));
     if let Some(&(field, value)) = scalars.iter().find(|(_, v)| !v.is_finite()) {
         return Err(StateError::NonFinite { field, value });
     }
@@ -484,6 +437,13 @@ fn check_state(s: &ControllerState, i_max: f64) -> Result<(), StateError> {
             "elapsed",
             s.elapsed,
             "> 0 s once started, >= 0 s before",
+        ));
+    }
+    if s.law.values().len() != law_len {
+        return Err(out(
+            "law",
+            s.law.values().len() as f64,
+            "as many values as the strategy keeps",
         ));
     }
     if !(0.0..=i_max).contains(&s.current) {

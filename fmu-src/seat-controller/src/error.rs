@@ -9,11 +9,13 @@ pub enum ControllerError {
     /// A parameter is invalid.
     #[error(transparent)]
     Params(#[from] ParamError),
-    /// An ANFIS strategy (3, 4, 5) was chosen but no inverse model given.
+    /// A strategy that reads an ANFIS model was chosen but no model given.
     #[error("strategy {strategy:?} needs an ANFIS inverse model, but none was given")]
     MissingInverse { strategy: crate::Strategy },
-    /// Strategy 9: the Riccati equation of the LQR weights has no stabilising solution.
-    #[error("the LQR weights and plant parameters (lqr_*) admit no stabilising Riccati solution")]
+    /// A model-based law: its weights and plant model admit no stabilising Riccati solution.
+    #[error(
+        "the weights (lqr_*, mpc_*) and plant model (m_b ... c_c) admit no stabilising Riccati solution"
+    )]
     Riccati,
     /// The ANFIS model does not have the 4 inputs `(x, ẋ, F, I(k−1))`.
     #[error(

@@ -37,13 +37,14 @@ mod controller;
 mod error;
 mod inverse;
 mod kalman;
+mod law;
 mod laws;
 mod leso;
 mod limiter;
-mod lqr;
 mod params;
 mod root;
 mod sensing;
+mod strategy;
 
 pub use controller::{ControllerState, Measurements, Output, SeatController};
 
@@ -52,6 +53,7 @@ pub const INVERSE_INPUTS: usize = 4;
 pub use choice::{Choice, Item};
 pub use error::{ControllerError, StateError, StepError, Warning};
 pub use params::{
-    ControllerParams, KalmanParams, LqrParams, ParamError, Preset, Reference, SensingParams,
-    Sensors, Strategy, TUNED_VALUES, tuned_or,
+    ControllerParams, KalmanParams, Kind, LqrParams, Paper, Param, ParamError, Preset, ROWS,
+    Reference, SENSOR_MODES, SensingParams, Sensors, TUNED, row,
 };
+pub use strategy::{Facts, Family, STRATEGIES, Strategy};

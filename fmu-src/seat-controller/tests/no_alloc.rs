@@ -57,17 +57,14 @@ fn step_does_not_allocate() {
     let realistic = SensingParams {
         sensors: Sensors::Realistic,
         cab_accelerometer: true,
-        ..SensingParams::default()
+        ..ControllerParams::DEFAULTS.sensing
     };
     let cases = Strategy::ALL.iter().flat_map(|&strategy| {
-        [Preset::Paper, Preset::Tuned].map(|preset| ControllerParams {
-            strategy,
-            ..ControllerParams::preset(preset)
-        })
+        [Preset::Paper, Preset::Tuned].map(|preset| ControllerParams::with(preset, strategy))
     });
     for p in cases.chain([ControllerParams {
         sensing: realistic,
-        ..ControllerParams::preset(Preset::Tuned)
+        ..ControllerParams::start()
     }]) {
         let strategy = p.strategy;
         let mut c = SeatController::new(p, Some(anfis())).unwrap();

@@ -195,8 +195,8 @@ fn instance_free_functions_and_instantiate() {
         assert_eq!(l.fmi2GetInteger(c, &strategy_vr, 1, &mut strategy), OK);
         l.fmi2FreeInstance(c);
     }
-    // Its start value: the default preset's (tuned) strategy.
-    let tuned = seat_controller::ControllerParams::preset(seat_controller::Preset::Tuned);
+    // Its start value: the default strategy.
+    let tuned = seat_controller::ControllerParams::start();
     assert_eq!(strategy, seat_controller::Choice::code(tuned.strategy));
 
     // No usable resource location: the damper needs none; the controller's ANFIS strategies

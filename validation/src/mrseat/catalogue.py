@@ -214,7 +214,9 @@ def matrix_variants(cat: Catalogue, quick: bool) -> list[Variant]:
     for name in (PRESET, SENSORS):
         p = cat.parameters.get(name)
         if p is not None and p.type == "Enumeration":
-            items = [i.name for i in p.items]
+            # preset = none runs the parameters as written: at the start values that is what
+            # preset = tuned runs with ideal sensors, so the matrix does not repeat it.
+            items = [i.name for i in p.items if (name, i.name) != (PRESET, "none")]
             axes.append(
                 [(name, k, v) for k, v in enumerate(items[:1] if quick else items)]
             )

@@ -120,37 +120,14 @@ fn seen(f: &Fmu) -> &Values {
 }
 
 #[test]
-fn explicitly_set_values_are_tracked_saved_restored_and_reset() {
-    let f = Fmu::new("isset1");
-    let t_vr = 2;
-    assert!(!seen(&f).is_set(BaseType::Real, t_vr));
-    assert_eq!(f.set_real(2, 1.0), OK, "the start value, set explicitly");
-    let label = 0u32;
-    assert_eq!(
-        unsafe { ffi::set_string(f.c, &label, 1, &c"x".as_ptr()) },
-        OK
-    );
-    let v = seen(&f);
-    assert!(v.is_set(BaseType::Real, t_vr) && v.is_set(BaseType::String, 0));
-    assert!(!v.is_set(BaseType::Real, 0) && !v.is_set(BaseType::Integer, 0));
-    assert!(
-        !v.is_set(BaseType::Real, 99),
-        "unknown references are not set"
-    );
-    let refused = f.set_real(0, f64::NAN);
-    assert_eq!(refused, ERROR);
-    assert!(
-        !seen(&f).is_set(BaseType::Real, 0),
-        "a refused set marks nothing"
-    );
-
+fn values_are_saved_restored_serialized_and_reset() {
+    let f = Fmu::new("values1");
+    assert_eq!(f.set_real(2, 3.0), OK);
     let mut s: sys::fmi2FMUstate = std::ptr::null_mut();
     assert_eq!(unsafe { ffi::get_fmu_state(f.c, &mut s) }, OK);
-    assert_eq!(f.set_real(0, 0.5), OK);
-    assert!(seen(&f).is_set(BaseType::Real, 0));
+    assert_eq!(f.set_real(2, 4.0), OK);
     assert_eq!(unsafe { ffi::set_fmu_state(f.c, s) }, OK);
-    assert!(!seen(&f).is_set(BaseType::Real, 0), "restored exactly");
-    assert!(seen(&f).is_set(BaseType::Real, t_vr));
+    assert_eq!(seen(&f).real[2], 3.0, "restored exactly");
 
     let mut size = 0;
     assert_eq!(
@@ -162,7 +139,7 @@ fn explicitly_set_values_are_tracked_saved_restored_and_reset() {
         unsafe { ffi::serialize_fmu_state(f.c, s, bytes.as_mut_ptr().cast(), size) },
         OK
     );
-    let g = Fmu::new("isset2");
+    let g = Fmu::new("values2");
     let mut s2: sys::fmi2FMUstate = std::ptr::null_mut();
     assert_eq!(
         unsafe { ffi::deserialize_fmu_state(g.c, bytes.as_ptr().cast(), size, &mut s2) },
@@ -172,13 +149,14 @@ fn explicitly_set_values_are_tracked_saved_restored_and_reset() {
     assert_eq!(
         seen(&g),
         seen(&f),
-        "the set flags travel in the serialized state"
+        "the values travel in the serialized state"
     );
 
     assert_eq!(unsafe { ffi::reset(f.c) }, OK);
-    assert!(
-        !seen(&f).is_set(BaseType::Real, t_vr),
-        "fmi2Reset clears the flags"
+    assert_eq!(
+        seen(&f),
+        &Values::start(&INFO),
+        "fmi2Reset brings back the start values"
     );
     for s in [&mut s, &mut s2] {
         assert_eq!(unsafe { ffi::free_fmu_state(f.c, s) }, OK);

@@ -98,6 +98,19 @@ static INFO: ModelInfo = ModelInfo {
     resources: &[],
 };
 
+impl Lag {
+    fn write_outputs(&self, v: &mut Values) {
+        v.real[1] = self.y + FEEDTHROUGH * input(v);
+        v.real[3] = self.y;
+        if v.real[0] == OVERFLOW_INPUT {
+            v.real[1] = f64::INFINITY;
+        }
+        if v.real[0] == NEGATIVE_ZERO_INPUT {
+            v.real[1] = -0.0;
+        }
+    }
+}
+
 impl Model for Lag {
     type State = LagState;
     fn info() -> &'static ModelInfo {
@@ -108,7 +121,7 @@ impl Model for Lag {
     }
     fn initialize(
         &mut self,
-        v: &Values,
+        v: &mut Values,
         _: &Experiment,
         _: &mut dyn Log,
     ) -> Result<(), ConfigError> {
@@ -127,15 +140,9 @@ impl Model for Lag {
         }
         Ok(())
     }
-    fn compute_outputs(&mut self, v: &mut Values) {
-        v.real[1] = self.y + FEEDTHROUGH * input(v);
-        v.real[3] = self.y;
-        if v.real[0] == OVERFLOW_INPUT {
-            v.real[1] = f64::INFINITY;
-        }
-        if v.real[0] == NEGATIVE_ZERO_INPUT {
-            v.real[1] = -0.0;
-        }
+    fn compute_outputs(&mut self, v: &mut Values, _: &mut dyn Log) -> Result<Outcome, ModelError> {
+        self.write_outputs(v);
+        Ok(Outcome::Ok)
     }
     fn do_step(
         &mut self,
@@ -153,7 +160,7 @@ impl Model for Lag {
         let a = (-h / v.real[2]).exp();
         let u = input(v);
         self.y = u + (self.y - u) * a;
-        self.compute_outputs(v);
+        self.write_outputs(v);
         Ok(Outcome::Ok)
     }
     fn state(&self) -> LagState {

@@ -1,6 +1,9 @@
 use super::*;
 use crate::choice::Choice;
-use crate::params::{KalmanParams, ParamError, Preset, Strategy};
+use crate::laws::lqr::Lqr;
+use crate::laws::on_off::{Motion, OnOff, clipped_optimal};
+use crate::params::{KalmanParams, ParamError, Preset};
+use crate::strategy::Strategy;
 use anfis::{InputRange, Scaling, Structure};
 use mr_damper::DamperParams;
 use proptest::prelude::*;
@@ -10,12 +13,18 @@ use std::f64::consts::TAU;
 mod support;
 use support::random_anfis;
 
+/// The values of `preset` with strategy `strategy`, written as such (`preset = none`), so that a
+/// test's changes to them stick.
+fn written(preset: Preset, strategy: Strategy) -> ControllerParams {
+    ControllerParams {
+        preset: Preset::None,
+        ..ControllerParams::with(preset, strategy).in_use()
+    }
+}
+
 /// The paper preset with strategy `code`.
 fn params(code: i32) -> ControllerParams {
-    ControllerParams {
-        strategy: Strategy::from_code(code).unwrap(),
-        ..ControllerParams::preset(Preset::Paper)
-    }
+    written(Preset::Paper, Strategy::from_code(code).unwrap())
 }
 
 fn controller(p: ControllerParams) -> SeatController {
@@ -127,7 +136,7 @@ fn noise_free_filter_equals_the_unfiltered_path() {
     let noisy = ControllerParams {
         kalman: KalmanParams {
             r_x: 1e-6,
-            ..KalmanParams::default()
+            ..ControllerParams::DEFAULTS.kalman
         },
         ..params(6)
     };
@@ -206,7 +215,19 @@ fn non_finite_measurements_hold_and_warn_and_a_burst_is_one_long_step() {
         let after = c.step(&motion(t), step_size(103)).unwrap();
         assert_eq!(after.warning, None);
         assert!(after.current.is_finite() && (0.0..=3.0).contains(&after.current));
-        assert_eq!(after, reference.step(&motion(t), step_size(103)).unwrap());
+        let expected = reference.step(&motion(t), step_size(103)).unwrap();
+        // The same step, but for the running count of held samples.
+        assert_eq!(after.warnings, expected.warnings + 3);
+        assert_eq!(
+            Output {
+                warnings: 0,
+                ..after
+            },
+            Output {
+                warnings: 0,
+                ..expected
+            }
+        );
     }
     // Bad from the very first call: 0 A until the first good measurement.
     let mut c = controller(params(5));
@@ -480,7 +501,7 @@ fn semi_active_seat(p: ControllerParams) -> f64 {
 fn semi_active_loop_needs_the_right_sign_of_b0() {
     let right = semi_active_seat(params(6));
     let flipped = semi_active_seat(ControllerParams {
-        b0: Some(0.1),
+        b0: 0.1,
         ..params(6)
     });
     let soft = semi_active_seat(params(0));
@@ -494,10 +515,7 @@ fn semi_active_loop_needs_the_right_sign_of_b0() {
 
 /// The tuned preset with strategy `strategy`.
 fn tuned(strategy: Strategy) -> ControllerParams {
-    ControllerParams {
-        strategy,
-        ..ControllerParams::preset(Preset::Tuned)
-    }
+    written(Preset::Tuned, strategy)
 }
 
 #[test]
@@ -540,7 +558,7 @@ fn saturation_aware_anfis_is_asked_only_inside_its_training_ranges() {
     // A model trained on a narrow band: asked outside it, the clamped inputs give the value
     // at the band's edge.
     let mut p = tuned(Strategy::AdrcIcsaAnfis);
-    p.k_d = Some(3.0); // small commands: mostly inside the feasible band
+    p.k_d = 3.0; // small commands: mostly inside the feasible band
     let narrow = support::random_anfis(3);
     let ranges = narrow.scaling().ranges().to_vec();
     let mut c = SeatController::new(p, Some(narrow.clone())).unwrap();
@@ -586,9 +604,9 @@ fn washout_reference_ignores_a_constant_seat_offset() {
         let p = ControllerParams {
             strategy: Strategy::AdrcExact,
             reference,
-            k_p: Some(400.0),
+            k_p: 400.0,
             washout_cutoff: 2.0,
-            ..ControllerParams::preset(Preset::Paper)
+            ..written(Preset::Paper, Strategy::AdrcExact)
         };
         let mut c = controller(p);
         let mut last = 0.0;
@@ -613,13 +631,19 @@ fn anchor_laws_switch_on_the_estimates() {
     ];
     for (strategy, name) in cases {
         let mut c = controller(tuned(strategy));
-        let law = crate::laws::OnOff::of(strategy, c.params.sh_add_crossover).unwrap();
+        let law = match strategy {
+            Strategy::Skyhook => OnOff::Skyhook,
+            Strategy::Add => OnOff::Add,
+            _ => OnOff::ShAdd {
+                crossover: c.params.sh_add_crossover,
+            },
+        };
         let mut t = 0.0;
         let mut on = 0;
         for k in 0..3000 {
             let (m, h) = (motion(t), step_size(k));
             let out = c.step(&m, h).unwrap();
-            let motion = crate::laws::Motion {
+            let motion = Motion {
                 seat_velocity: m.seat_velocity,
                 seat_acceleration: m.seat_acceleration,
                 stroke_velocity: m.stroke_velocity,
@@ -648,21 +672,20 @@ fn anchor_laws_switch_on_the_estimates() {
 
 #[test]
 fn clipped_lqr_switches_toward_the_optimal_force() {
-    let mut c = controller(tuned(Strategy::LqrClipped));
+    let p = tuned(Strategy::LqrClipped);
+    let mut c = controller(p);
+    let lqr = Lqr::new(&p.lqr, &p.plant).unwrap();
     let (mut on, mut t) = (0, 0.0);
     for k in 0..3000 {
         let (m, h) = (motion(t), step_size(k));
         let i_prev = c.state.current;
         let out = c.step(&m, h).unwrap();
-        let Rule::Lqr(lqr) = &c.rule else {
-            unreachable!()
-        };
-        let e = c.state.estimates.unwrap();
-        let desired = lqr.force(&e.driver, m.stroke, m.seat_velocity);
+        let d = c.state.law.values();
+        let desired = lqr.force(&[d[0], d[1]], m.stroke, m.seat_velocity);
         let present = c
             .model
             .quasi_static_force(m.stroke, m.stroke_velocity, i_prev);
-        let want = crate::laws::clipped_optimal(desired, present);
+        let want = clipped_optimal(desired, present);
         assert_eq!(
             out.current,
             if want { c.params.i_max } else { 0.0 },
@@ -696,7 +719,7 @@ fn realistic_sensing_estimates_the_velocities_without_drift() {
             sensing: crate::params::SensingParams {
                 sensors: crate::params::Sensors::Realistic,
                 cab_accelerometer,
-                ..crate::params::SensingParams::default()
+                ..ControllerParams::DEFAULTS.sensing
             },
             ..tuned(Strategy::Skyhook)
         };

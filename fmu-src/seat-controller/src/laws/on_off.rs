@@ -4,7 +4,12 @@
 //! Signs: stroke velocity `ẋ = ż_s − ż_c` (positive in extension); the damper force resists
 //! `ẋ`. Switching on helps when the force the damper would add opposes the seat's motion.
 
-use crate::params::Strategy;
+use anfis::Anfis;
+
+use crate::error::ControllerError;
+use crate::law::{Decision, Law, Memory, Situation};
+use crate::params::ControllerParams;
+use crate::strategy::Strategy;
 
 /// The estimated seat motion and stroke velocity an on–off law reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,17 +34,37 @@ pub(crate) enum OnOff {
     ShAdd { crossover: f64 },
 }
 
-impl OnOff {
-    /// The law of an on–off strategy, `None` for the others.
-    pub fn of(strategy: Strategy, crossover: f64) -> Option<Self> {
-        match strategy {
-            Strategy::Skyhook => Some(OnOff::Skyhook),
-            Strategy::Add => Some(OnOff::Add),
-            Strategy::ShAdd => Some(OnOff::ShAdd { crossover }),
-            _ => None,
+pub(crate) fn build(
+    p: &ControllerParams,
+    _: Option<Anfis>,
+) -> Result<Box<dyn Law>, ControllerError> {
+    Ok(Box::new(match p.strategy {
+        Strategy::Skyhook => OnOff::Skyhook,
+        Strategy::Add => OnOff::Add,
+        _ => OnOff::ShAdd {
+            crossover: p.sh_add_crossover,
+        },
+    }))
+}
+
+impl Law for OnOff {
+    fn decide(&mut self, s: &Situation, _: &mut Memory) -> Decision {
+        s.on_off(self.on(&Motion::of(s)))
+    }
+}
+
+impl Motion {
+    /// The estimated motion of a situation.
+    pub fn of(s: &Situation) -> Motion {
+        Motion {
+            seat_velocity: s.seat[1],
+            seat_acceleration: s.seat[2],
+            stroke_velocity: s.stroke_velocity,
         }
     }
+}
 
+impl OnOff {
     /// Whether the damper is switched to `I_max`.
     pub fn on(self, m: &Motion) -> bool {
         let (v, a, x_dot) = (m.seat_velocity, m.seat_acceleration, m.stroke_velocity);

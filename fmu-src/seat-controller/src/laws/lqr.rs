@@ -15,9 +15,14 @@
 //! seat velocity, integrated exactly (a stable open-loop observer: its error decays with
 //! `c_b/(2 m_b)`, 3.5 s⁻¹ for Table 3).
 
+use anfis::Anfis;
 use nalgebra::{Matrix2, Matrix3, SMatrix, Vector2, Vector4};
+use seat_cab::PlantParams;
 
-use crate::params::LqrParams;
+use crate::error::ControllerError;
+use crate::law::{Decision, Law, Memory, Situation};
+use crate::laws::on_off::clipped_optimal;
+use crate::params::{ControllerParams, LqrParams};
 
 type M4 = SMatrix<f64, 4, 4>;
 type M8 = SMatrix<f64, 8, 8>;
@@ -38,15 +43,44 @@ pub(crate) struct Lqr {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RiccatiError;
 
+pub(crate) fn build(
+    p: &ControllerParams,
+    _: Option<Anfis>,
+) -> Result<Box<dyn Law>, ControllerError> {
+    let lqr = Lqr::new(&p.lqr, &p.plant).map_err(|_| ControllerError::Riccati)?;
+    Ok(Box::new(lqr))
+}
+
+impl Law for Lqr {
+    /// The driver estimate `(e₁, ż_b)`.
+    fn memory_len(&self) -> usize {
+        2
+    }
+
+    fn decide(&mut self, s: &Situation, memory: &mut Memory) -> Decision {
+        let zs_dot = s.seat[1];
+        let d = memory.values_mut();
+        let mut driver = [d[0], d[1]];
+        match s.elapsed {
+            None => driver = [0.0, zs_dot],
+            Some(h) => self.advance_driver(&mut driver, h, zs_dot),
+        }
+        d.copy_from_slice(&driver);
+        let desired = self.force(&driver, s.stroke, zs_dot);
+        let present = s.force_at(s.previous_current);
+        s.on_off(clipped_optimal(desired, present))
+    }
+}
+
 impl Lqr {
-    /// Gains for the plant and weights of `p` with seat mass `m_s` \[kg\].
-    pub fn new(p: &LqrParams, m_s: f64) -> Result<Self, RiccatiError> {
-        let (a, b) = plant(p, m_s);
+    /// Gains for the weights `w` on the plant model `p` (its driver and seat constants).
+    pub fn new(w: &LqrParams, p: &PlantParams) -> Result<Self, RiccatiError> {
+        let (a, b) = plant(p);
         let c = a.row(2).transpose(); // z̈_b = C s
         let mut q = c * c.transpose();
-        q[(1, 1)] += p.q_stroke;
-        let x = care(&a, &(b * b.transpose() / p.r_force), &q).ok_or(RiccatiError)?;
-        let k = x * b / p.r_force;
+        q[(1, 1)] += w.q_stroke;
+        let x = care(&a, &(b * b.transpose() / w.r_force), &q).ok_or(RiccatiError)?;
+        let k = x * b / w.r_force;
         let a_d = Matrix2::new(0.0, 1.0, -p.k_b / p.m_b, -p.c_b / p.m_b);
         let b_d = Vector2::new(-1.0, p.c_b / p.m_b);
         Ok(Self {
@@ -89,8 +123,8 @@ impl Lqr {
 }
 
 /// `(A, B)` of the module docs.
-fn plant(p: &LqrParams, m_s: f64) -> (M4, Vector4<f64>) {
-    let (kb, cb, mb) = (p.k_b, p.c_b, p.m_b);
+fn plant(p: &PlantParams) -> (M4, Vector4<f64>) {
+    let (kb, cb, mb, m_s) = (p.k_b, p.c_b, p.m_b, p.m_s);
     #[rustfmt::skip]
     let a = M4::new(
         0.0, 0.0, 1.0, -1.0,
@@ -148,13 +182,13 @@ mod tests {
 
     #[test]
     fn riccati_solution_satisfies_the_equation_and_stabilises() {
-        let p = LqrParams::default();
-        let lqr = Lqr::new(&p, 10.0).unwrap();
-        let (a, b) = plant(&p, 10.0);
+        let (w, p) = (LqrParams::PAPER, PlantParams::PAPER);
+        let lqr = Lqr::new(&w, &p).unwrap();
+        let (a, b) = plant(&p);
         let c = a.row(2).transpose();
         let mut q = c * c.transpose();
-        q[(1, 1)] += p.q_stroke;
-        let g = b * b.transpose() / p.r_force;
+        q[(1, 1)] += w.q_stroke;
+        let g = b * b.transpose() / w.r_force;
         let x = care(&a, &g, &q).unwrap();
         let residual = a.transpose() * x + x * a - x * g * x + q;
         let scale = (a.transpose() * x).norm() + q.norm();
@@ -197,8 +231,7 @@ mod tests {
 
     #[test]
     fn driver_observer_is_the_exact_solution() {
-        let p = LqrParams::default();
-        let mut lqr = Lqr::new(&p, 10.0).unwrap();
+        let mut lqr = Lqr::new(&LqrParams::PAPER, &PlantParams::PAPER).unwrap();
         // Seat at constant velocity from rest: compare with a fine RK4 of the sub-model.
         let (v, h) = (0.05, 2e-3);
         let mut d = [0.0, 0.0];

@@ -1,0 +1,610 @@
+//! Strategy `mpc`: model predictive control of the damper force on the 3-DOF plant (module
+//! `model`), from a Kalman estimate of the plant's state (module `estimator`), the road velocity
+//! predicted zero (ISO 8608, waviness 2: white).
+//!
+//! Every sample: the estimate is advanced over the past step with the force the damper model
+//! gave for the last command and updated with the measurements; then the forces `F_0 … F_{N−1}`,
+//! each held over an interval `Δ` (`mpc_interval`, `N = mpc_horizon/Δ`), minimise
+//!
+//! ```text
+//! Σ_{j=1..N−1} (z̈_b,j² + q_x x_j²) + s_Nᵀ P s_N + Σ_j (r_F F_j² + r_Δ (F_j − F_{j−1})²)
+//! ```
+//!
+//! (`P` the unconstrained infinite-horizon cost-to-go, a discrete Riccati solution), subject to the
+//! semi-active constraint as the damper's quasi-static force band at the predicted stroke and stroke
+//! velocity (`mr_damper`'s `force_bounds`; at the present sample the observation layer's). The band
+//! depends on the prediction, so the box QP (module `qp`, projected Newton, warm started from the
+//! previous plan) is solved twice, the second time with the band of the first solution's
+//! trajectory. `F_0` becomes a current by the bound's current when it sits on a bound, else by the
+//! inverse of `mpc_inverse` (the exact one of the damper-model copy, or an ANFIS model). A
+//! non-finite estimate or a failed QP falls back to `sh_add` on the same estimates for that sample.
+//! Horizon one is clipped-optimal LQR on the plant (Giorgetti et al. 2006).
+
+mod estimator;
+mod model;
+mod qp;
+
+use anfis::Anfis;
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+
+use crate::choice::{Choice, choice};
+use crate::error::ControllerError;
+use crate::law::{Decision, Law, Memory, Situation};
+use crate::laws::adrc::Inverse;
+use crate::laws::on_off::{Motion, OnOff};
+use crate::params::{ControllerParams, Kind, Paper, Param, Sensors};
+use estimator::{Estimate, Measurement, first_guess};
+use model::{CAB_VELOCITY, DRIVER_VELOCITY, M6, PlantModel, SEAT_VELOCITY, STROKE, V6};
+use qp::{BoxQp, Settings};
+
+choice! {
+    /// How the MPC's force becomes a current.
+    MpcInverse, "mpc_inverse" {
+        /// The exact numerical inverse of the damper-model copy.
+        Exact = 0, "exact", "The exact numerical inverse of the damper model";
+        /// The hybrid-trained ANFIS inverse.
+        Anfis = 1, "anfis", "The ANFIS inverse (hybrid-trained, anfis.json)";
+        /// The CSA-trained ANFIS inverse.
+        CsaAnfis = 2, "csa_anfis", "The CSA-ANFIS inverse (csa_anfis.json)";
+        /// The ICSA-trained ANFIS inverse.
+        IcsaAnfis = 3, "icsa_anfis", "The ICSA-ANFIS inverse (icsa_anfis.json)";
+    }
+}
+
+/// The MPC's settings (rows below).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MpcParams {
+    /// Prediction horizon \[s\].
+    pub horizon: f64,
+    /// Interval over which each predicted force is held \[s\].
+    pub interval: f64,
+    /// Weight of the stroke `x²` against the driver acceleration² [1/s⁴].
+    pub q_stroke: f64,
+    /// Weight of the force `F²` [1/kg²].
+    pub r_force: f64,
+    /// Weight of the force change between intervals `(ΔF)²` [1/kg²].
+    pub r_rate: f64,
+    /// Kalman filter: intensity of the white road velocity \[m²/s\].
+    pub road_intensity: f64,
+    /// Kalman filter: intensity of the white error of the damper force \[N² s\].
+    pub force_intensity: f64,
+    /// Kalman filter: least variance of an acceleration, a velocity, the stroke (added to the
+    /// measurement noise the sensor configuration declares).
+    pub r_acceleration: f64,
+    pub r_velocity: f64,
+    pub r_stroke: f64,
+    pub inverse: MpcInverse,
+}
+
+impl MpcParams {
+    pub const DEFAULT: MpcParams = MpcParams {
+        horizon: 0.3,
+        interval: 0.01,
+        q_stroke: 1e4,
+        r_force: 1e-7,
+        r_rate: 1e-7,
+        road_intensity: 4e-4,
+        force_intensity: 4.0,
+        r_acceleration: 1e-4,
+        r_velocity: 1e-8,
+        r_stroke: 1e-10,
+        inverse: MpcInverse::Exact,
+    };
+}
+
+/// The longest horizon in intervals (the memory holds the plan).
+pub(crate) const MAX_INTERVALS: usize = 100;
+
+const fn row(
+    name: &'static str,
+    unit: &'static str,
+    min: f64,
+    description: &'static str,
+    get: fn(&ControllerParams) -> f64,
+    set: fn(&mut ControllerParams, f64),
+) -> Param {
+    Param {
+        name,
+        kind: Kind::Real,
+        unit,
+        min: Some(min),
+        max: None,
+        paper: Paper::AsWritten,
+        description,
+        get,
+        set,
+    }
+}
+
+/// The MPC's parameters.
+pub(crate) const ROWS: &[Param] = &[
+    row(
+        "mpc_horizon",
+        "s",
+        1e-3,
+        "MPC: prediction horizon (at most 100 intervals)",
+        |p| p.mpc.horizon,
+        |p, v| p.mpc.horizon = v,
+    ),
+    row(
+        "mpc_interval",
+        "s",
+        1e-4,
+        "MPC: interval over which each predicted force is held",
+        |p| p.mpc.interval,
+        |p, v| p.mpc.interval = v,
+    ),
+    row(
+        "mpc_q_stroke",
+        "1/s4",
+        0.0,
+        "MPC: weight of the stroke x^2 against the driver acceleration^2",
+        |p| p.mpc.q_stroke,
+        |p, v| p.mpc.q_stroke = v,
+    ),
+    row(
+        "mpc_r_force",
+        "1/kg2",
+        1e-15,
+        "MPC: weight of the force F^2 against the driver acceleration^2",
+        |p| p.mpc.r_force,
+        |p, v| p.mpc.r_force = v,
+    ),
+    row(
+        "mpc_r_rate",
+        "1/kg2",
+        0.0,
+        "MPC: weight of the change of force between intervals (dF)^2 against the driver acceleration^2",
+        |p| p.mpc.r_rate,
+        |p, v| p.mpc.r_rate = v,
+    ),
+    row(
+        "mpc_road_intensity",
+        "m2/s",
+        1e-12,
+        "MPC's Kalman filter: intensity of the white road velocity (ISO 8608 class D at 1 m/s: about 2e-4)",
+        |p| p.mpc.road_intensity,
+        |p, v| p.mpc.road_intensity = v,
+    ),
+    row(
+        "mpc_force_intensity",
+        "N2.s",
+        0.0,
+        "MPC's Kalman filter: intensity of the white error of the damper force it assumes",
+        |p| p.mpc.force_intensity,
+        |p, v| p.mpc.force_intensity = v,
+    ),
+    row(
+        "mpc_r_acceleration",
+        "m2/s4",
+        1e-12,
+        "MPC's Kalman filter: least variance of a measured acceleration (r_a is added)",
+        |p| p.mpc.r_acceleration,
+        |p, v| p.mpc.r_acceleration = v,
+    ),
+    row(
+        "mpc_r_velocity",
+        "m2/s2",
+        1e-16,
+        "MPC's Kalman filter: least variance of a measured velocity (r_v is added)",
+        |p| p.mpc.r_velocity,
+        |p, v| p.mpc.r_velocity = v,
+    ),
+    row(
+        "mpc_r_stroke",
+        "m2",
+        1e-16,
+        "MPC's Kalman filter: least variance of the measured stroke (r_stroke is added with realistic sensors)",
+        |p| p.mpc.r_stroke,
+        |p, v| p.mpc.r_stroke = v,
+    ),
+    Param {
+        name: <MpcInverse as Choice>::SETTING,
+        kind: Kind::Enumeration {
+            type_name: "MpcInverse",
+            type_description: "How the MPC's force becomes a current",
+            items: <MpcInverse as Choice>::ITEMS,
+        },
+        unit: "",
+        min: None,
+        max: None,
+        paper: Paper::AsWritten,
+        description: "MPC: the inverse that turns its force into a current (exact, or an ANFIS model of resources/)",
+        get: |p| f64::from(p.mpc.inverse.code()),
+        set: |p, v| p.mpc.inverse = MpcInverse::from_code(v as i32).unwrap_or(MpcInverse::Exact),
+    },
+];
+
+/// The ANFIS file of the inverse chosen (`None`: the exact inverse).
+pub(crate) fn model_file(p: &ControllerParams) -> Option<&'static str> {
+    match p.mpc.inverse {
+        MpcInverse::Exact => None,
+        MpcInverse::Anfis => Some("anfis.json"),
+        MpcInverse::CsaAnfis => Some("csa_anfis.json"),
+        MpcInverse::IcsaAnfis => Some("icsa_anfis.json"),
+    }
+}
+
+/// Where the law keeps its state in its memory.
+const S: usize = 0;
+const P: usize = 6;
+const APPLIED: usize = 42;
+const PLAN: usize = 43;
+
+/// The condensed prediction over the horizon, built once.
+#[derive(Clone, Debug)]
+struct Horizon {
+    n: usize,
+    /// `½ FᵀHF + (G s + r) ᵀF` is the cost (row-major `n × n` and `n × 6`).
+    hessian: Vec<f64>,
+    gradient: DMatrix<f64>,
+    /// Stroke and stroke velocity at the start of interval `j`: `x_j = X s + Xu F` (likewise `v`).
+    x_of_s: DMatrix<f64>,
+    x_of_u: DMatrix<f64>,
+    v_of_s: DMatrix<f64>,
+    v_of_u: DMatrix<f64>,
+}
+
+impl Horizon {
+    fn new(model: &PlantModel, p: &ControllerParams) -> Result<Self, ControllerError> {
+        let m = &p.mpc;
+        let n = ((m.horizon / m.interval).round() as usize).clamp(1, MAX_INTERVALS);
+        let (phi, gamma) = model.discrete(m.interval);
+        let (c_a, _) = model.acceleration(DRIVER_VELOCITY);
+        let mut w = c_a.transpose() * c_a;
+        w[(STROKE, STROKE)] += m.q_stroke;
+        let terminal = riccati(&phi, &gamma, &w, m.r_force).ok_or(ControllerError::Riccati)?;
+        // Ψ_j = Φ^j and Θ_j (6 × n) for j = 0..=n.
+        let mut psi = vec![M6::identity()];
+        let mut theta = vec![DMatrix::<f64>::zeros(6, n)];
+        for j in 1..=n {
+            psi.push(phi * psi[j - 1]);
+            let mut t = &DMatrix::from_column_slice(6, 6, phi.as_slice()) * &theta[j - 1];
+            t.column_mut(j - 1).copy_from_slice(gamma.as_slice());
+            theta.push(t);
+        }
+        let mut h = DMatrix::<f64>::zeros(n, n);
+        let mut g = DMatrix::<f64>::zeros(n, 6);
+        for j in 1..=n {
+            let wj = DMatrix::from_column_slice(
+                6,
+                6,
+                if j == n {
+                    terminal.as_slice()
+                } else {
+                    w.as_slice()
+                },
+            );
+            let tw = theta[j].transpose() * &wj;
+            h += &tw * &theta[j] * 2.0;
+            g += &tw * DMatrix::from_column_slice(6, 6, psi[j].as_slice()) * 2.0;
+        }
+        for j in 0..n {
+            h[(j, j)] += 2.0 * m.r_force + 2.0 * m.r_rate * if j + 1 < n { 2.0 } else { 1.0 };
+            if j + 1 < n {
+                h[(j, j + 1)] -= 2.0 * m.r_rate;
+                h[(j + 1, j)] -= 2.0 * m.r_rate;
+            }
+        }
+        let (x_of_s, x_of_u) = linear_rows(&psi, &theta, n, &|e| e[STROKE]);
+        let (v_of_s, v_of_u) =
+            linear_rows(&psi, &theta, n, &|e| e[SEAT_VELOCITY] - e[CAB_VELOCITY]);
+        let mut hessian = vec![0.0; n * n];
+        for a in 0..n {
+            for b in 0..n {
+                hessian[a * n + b] = h[(a, b)];
+            }
+        }
+        Ok(Horizon {
+            n,
+            hessian,
+            gradient: g,
+            x_of_s,
+            x_of_u,
+            v_of_s,
+            v_of_u,
+        })
+    }
+}
+
+/// A linear function `k` of the state at the start of every interval `j < n`, as matrices of the
+/// present state and the plan: `k(s_j) = (of_s s + of_u F)_j`.
+fn linear_rows(
+    psi: &[M6],
+    theta: &[DMatrix<f64>],
+    n: usize,
+    k: &dyn Fn(&V6) -> f64,
+) -> (DMatrix<f64>, DMatrix<f64>) {
+    let mut of_s = DMatrix::<f64>::zeros(n, 6);
+    let mut of_u = DMatrix::<f64>::zeros(n, n);
+    for j in 0..n {
+        for c in 0..6 {
+            of_s[(j, c)] = k(&psi[j].column(c).into_owned());
+        }
+        for i in 0..n {
+            of_u[(j, i)] = k(&V6::from_fn(|r, _| theta[j][(r, i)]));
+        }
+    }
+    (of_s, of_u)
+}
+
+/// The stabilising solution of the discrete Riccati equation of `(Φ, Γ)` with weights `W`, `r`, by
+/// iterating the Riccati recursion to its fixed point; `None` when it does not converge.
+fn riccati(phi: &M6, gamma: &V6, w: &M6, r: f64) -> Option<M6> {
+    let mut p = *w;
+    for _ in 0..100_000 {
+        let pg = p * gamma;
+        let denom = r + (gamma.transpose() * pg)[0];
+        let next = w + phi.transpose() * (p - pg * pg.transpose() / denom) * phi;
+        let change = (next - p).norm();
+        p = (next + next.transpose()) * 0.5;
+        if !change.is_finite() {
+            return None;
+        }
+        if change <= 1e-12 * p.norm() {
+            return Some(p);
+        }
+    }
+    None
+}
+
+/// The step map and process noise of the Kalman filter for one communication step.
+#[derive(Clone, Debug)]
+struct StepMap {
+    h: f64,
+    phi: M6,
+    gamma: V6,
+    q: M6,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Mpc {
+    model: PlantModel,
+    horizon: Horizon,
+    step: Option<StepMap>,
+    qp: BoxQp,
+    inverse: Inverse,
+    fallback: OnOff,
+    // Workspace of `decide`.
+    linear: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    plan: Vec<f64>,
+}
+
+pub(crate) fn build(
+    p: &ControllerParams,
+    model: Option<Anfis>,
+) -> Result<Box<dyn Law>, ControllerError> {
+    let plant = PlantModel::new(&p.plant);
+    let horizon = Horizon::new(&plant, p)?;
+    let n = horizon.n;
+    let model = if model_file(p).is_some() {
+        Some(model.ok_or(ControllerError::MissingInverse {
+            strategy: p.strategy,
+        })?)
+    } else {
+        None
+    };
+    Ok(Box::new(Mpc {
+        model: plant,
+        qp: BoxQp::new(n),
+        inverse: Inverse::of(p, model),
+        fallback: OnOff::ShAdd {
+            crossover: p.sh_add_crossover,
+        },
+        linear: vec![0.0; n],
+        lo: vec![0.0; n],
+        hi: vec![0.0; n],
+        plan: vec![0.0; n],
+        horizon,
+        step: None,
+    }))
+}
+
+impl Mpc {
+    fn step_map(&mut self, h: f64, p: &ControllerParams) -> &StepMap {
+        if self
+            .step
+            .as_ref()
+            .is_none_or(|m| m.h.to_bits() != h.to_bits())
+        {
+            let (phi, gamma) = self.model.discrete(h);
+            let q = self
+                .model
+                .process_noise(h, p.mpc.road_intensity, p.mpc.force_intensity);
+            self.step = Some(StepMap { h, phi, gamma, q });
+        }
+        self.step.as_ref().expect("just set")
+    }
+
+    /// The measurements the sensor configuration gives the filter.
+    fn measurements(&self, s: &Situation, out: &mut [Measurement; 4]) -> usize {
+        let p = s.params;
+        let m = &p.mpc;
+        let (r_a, r_v) = (p.kalman.r_a + m.r_acceleration, p.kalman.r_v + m.r_velocity);
+        match p.sensing.sensors {
+            Sensors::Ideal => {
+                out[0] = Measurement::of_state(SEAT_VELOCITY, s.seat[1], r_v);
+                out[1] = Measurement::of_state(STROKE, s.stroke, m.r_stroke);
+                out[2] = Measurement::stroke_velocity(s.stroke_velocity, m.r_velocity);
+                out[3] =
+                    Measurement::acceleration(&self.model, SEAT_VELOCITY, s.accelerations[0], r_a);
+                4
+            }
+            Sensors::Realistic => {
+                out[0] =
+                    Measurement::acceleration(&self.model, SEAT_VELOCITY, s.accelerations[0], r_a);
+                out[1] = Measurement::of_state(
+                    STROKE,
+                    s.measured.stroke,
+                    p.sensing.r_stroke + m.r_stroke,
+                );
+                if p.sensing.cab_accelerometer {
+                    out[2] = Measurement::acceleration(
+                        &self.model,
+                        CAB_VELOCITY,
+                        s.accelerations[1],
+                        r_a,
+                    );
+                    3
+                } else {
+                    2
+                }
+            }
+        }
+    }
+
+    /// The band of every interval for the plan in `self.plan` from state `s0`; interval 0 at the
+    /// observation layer's stroke and velocity.
+    fn bands(&mut self, s: &Situation, s0: &V6) {
+        let h = &self.horizon;
+        for j in 0..h.n {
+            let (x, v) = if j == 0 {
+                (s.stroke, s.stroke_velocity)
+            } else {
+                let mut x = 0.0;
+                let mut v = 0.0;
+                for c in 0..6 {
+                    x += h.x_of_s[(j, c)] * s0[c];
+                    v += h.v_of_s[(j, c)] * s0[c];
+                }
+                for i in 0..j {
+                    x += h.x_of_u[(j, i)] * self.plan[i];
+                    v += h.v_of_u[(j, i)] * self.plan[i];
+                }
+                (x, v)
+            };
+            let (lo, hi) = s.damper.force_bounds(x, v);
+            self.lo[j] = lo;
+            self.hi[j] = hi;
+        }
+    }
+
+    /// The force for the coming interval, or `None` when the estimate or the QP failed.
+    fn optimal_force(&mut self, s: &Situation, s0: &V6, previous: f64) -> Option<f64> {
+        let n = self.horizon.n;
+        let r_rate = s.params.mpc.r_rate;
+        for j in 0..n {
+            let mut c = 0.0;
+            for k in 0..6 {
+                c += self.horizon.gradient[(j, k)] * s0[k];
+            }
+            self.linear[j] = c;
+        }
+        self.linear[0] -= 2.0 * r_rate * previous;
+        let scale = self
+            .horizon
+            .hessian
+            .iter()
+            .step_by(n + 1)
+            .fold(0.0f64, |a, &d| a.max(d));
+        let settings = Settings {
+            max_iterations: 30,
+            tolerance: 1e-9 * scale * 100.0 + 1e-15,
+        };
+        for _ in 0..2 {
+            self.bands(s, s0);
+            self.qp
+                .solve(
+                    &self.horizon.hessian,
+                    &self.linear,
+                    &self.lo,
+                    &self.hi,
+                    &mut self.plan,
+                    settings,
+                )
+                .ok()?;
+        }
+        self.plan[0].is_finite().then_some(self.plan[0])
+    }
+}
+
+impl Law for Mpc {
+    fn damper_model(&self) -> bool {
+        true
+    }
+
+    fn memory_len(&self) -> usize {
+        PLAN + self.horizon.n
+    }
+
+    fn decide(&mut self, s: &Situation, memory: &mut Memory) -> Decision {
+        let p = s.params;
+        let mem = memory.values_mut();
+        let previous = mem[APPLIED];
+        let mut buf = [Measurement::of_state(0, 0.0, 1.0); 4];
+        let count = self.measurements(s, &mut buf);
+        {
+            let (head, _) = mem.split_at_mut(APPLIED);
+            let (sv, pv) = head.split_at_mut(P);
+            let mut est = Estimate {
+                s: &mut sv[S..],
+                p: pv,
+            };
+            match s.elapsed {
+                None => {
+                    let (s0, prior) = first_guess(s.stroke, s.seat[1], s.stroke_velocity);
+                    est.start(&s0, &prior);
+                }
+                Some(h) => {
+                    let map = self.step_map(h, p);
+                    let (phi, gamma, q) = (map.phi, map.gamma, map.q);
+                    est.predict(&phi, &gamma, &q, previous);
+                }
+            }
+            est.update(&buf[..count], previous);
+        }
+        let s0 = V6::from_column_slice(&mem[S..S + 6]);
+        self.plan.copy_from_slice(&mem[PLAN..PLAN + self.horizon.n]);
+        let force = if s0.iter().all(|v| v.is_finite()) {
+            self.optimal_force(s, &s0, previous)
+        } else {
+            None
+        };
+        let decision = match force {
+            Some(f) => {
+                let current = if f <= self.lo[0] || f >= self.hi[0] {
+                    // A bound of the band: its current.
+                    let (off, on) = (s.force_at(0.0), s.force_at(p.i_max));
+                    if (f - on).abs() <= (f - off).abs() {
+                        p.i_max
+                    } else {
+                        0.0
+                    }
+                } else {
+                    self.inverse.current(s, f)
+                };
+                mem[PLAN..PLAN + self.horizon.n].copy_from_slice(&self.plan);
+                Decision {
+                    current,
+                    demand: f,
+                    fallback: false,
+                }
+            }
+            None => {
+                // A failed estimate or QP: sh_add on the same estimates, and a fresh plan next time.
+                mem[PLAN..PLAN + self.horizon.n]
+                    .iter_mut()
+                    .for_each(|u| *u = 0.0);
+                if !s0.iter().all(|v| v.is_finite()) {
+                    let (g, prior) = first_guess(s.stroke, s.seat[1], s.stroke_velocity);
+                    mem[S..S + 6].copy_from_slice(g.as_slice());
+                    for i in 0..6 {
+                        for j in 0..6 {
+                            mem[P + 6 * i + j] = if i == j { prior[i] } else { 0.0 };
+                        }
+                    }
+                }
+                Decision {
+                    fallback: true,
+                    ..s.on_off(self.fallback.on(&Motion::of(s)))
+                }
+            }
+        };
+        let current = decision.current.clamp(0.0, p.i_max);
+        mem[APPLIED] = s.damper.force(s.stroke, s.stroke_velocity, current);
+        decision
+    }
+}

@@ -1,0 +1,318 @@
+//! A dense box-constrained convex QP, `min ½ uᵀHu + cᵀu` s.t. `lo ≤ u ≤ hi`, by projected Newton
+//! (Bertsekas 1982): the variables at a bound whose gradient pushes outward are held there, a
+//! Newton step on the others (Cholesky of their block of `H`), then a projected Armijo line search.
+//! For a strictly convex `H` the active set settles in a few iterations from a warm start; every
+//! buffer is allocated at construction, so [`BoxQp::solve`] does not allocate.
+
+/// Why a solve did not return a solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum QpFailure {
+    /// The iteration cap was reached before the projected gradient vanished.
+    IterationCap,
+    /// A non-finite number or a non-positive pivot (the reduced Hessian not positive definite).
+    Numerical,
+    /// A lower bound above its upper bound.
+    Infeasible,
+}
+
+/// The solver with its workspace for problems of `n` variables.
+#[derive(Clone, Debug)]
+pub(crate) struct BoxQp {
+    n: usize,
+    /// Row-major `n × n` scratch: the Cholesky factor of the free block.
+    chol: Vec<f64>,
+    grad: Vec<f64>,
+    step: Vec<f64>,
+    trial: Vec<f64>,
+    free: Vec<usize>,
+    rhs: Vec<f64>,
+}
+
+/// Stopping rules.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Settings {
+    pub max_iterations: usize,
+    /// Stop when the projected gradient's largest entry is at most this (in `c`'s units).
+    pub tolerance: f64,
+}
+
+impl BoxQp {
+    pub fn new(n: usize) -> Self {
+        BoxQp {
+            n,
+            chol: vec![0.0; n * n],
+            grad: vec![0.0; n],
+            step: vec![0.0; n],
+            trial: vec![0.0; n],
+            free: Vec::with_capacity(n),
+            rhs: vec![0.0; n],
+        }
+    }
+
+    /// `½ uᵀHu + cᵀu`.
+    fn objective(&self, h: &[f64], c: &[f64], u: &[f64]) -> f64 {
+        let n = self.n;
+        let mut f = 0.0;
+        for i in 0..n {
+            let hu: f64 = (0..n).map(|j| h[i * n + j] * u[j]).sum();
+            f += u[i] * (0.5 * hu + c[i]);
+        }
+        f
+    }
+
+    /// Solves in place from the warm start `u` (row-major `h`, symmetric positive definite);
+    /// returns the iterations used. On failure `u` is unspecified.
+    pub fn solve(
+        &mut self,
+        h: &[f64],
+        c: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+        u: &mut [f64],
+        settings: Settings,
+    ) -> Result<usize, QpFailure> {
+        let n = self.n;
+        debug_assert!(h.len() == n * n && c.len() == n && lo.len() == n && hi.len() == n);
+        if lo
+            .iter()
+            .zip(hi)
+            .any(|(l, h)| l.partial_cmp(h).is_none_or(|o| o.is_gt()))
+        {
+            return Err(QpFailure::Infeasible);
+        }
+        for ((x, l), h) in u.iter_mut().zip(lo).zip(hi) {
+            *x = x.clamp(*l, *h);
+        }
+        let mut f = self.objective(h, c, u);
+        for iteration in 0..settings.max_iterations {
+            for i in 0..n {
+                self.grad[i] = c[i] + (0..n).map(|j| h[i * n + j] * u[j]).sum::<f64>();
+            }
+            // The projected gradient: zero where a bound blocks the descent direction.
+            let width = |i: usize| 1e-12 * (1.0 + lo[i].abs().max(hi[i].abs()));
+            let mut largest = 0.0f64;
+            self.free.clear();
+            for i in 0..n {
+                let g = self.grad[i];
+                let at_lo = u[i] <= lo[i] + width(i) && g > 0.0;
+                let at_hi = u[i] >= hi[i] - width(i) && g < 0.0;
+                if !(at_lo || at_hi) {
+                    self.free.push(i);
+                    largest = largest.max(g.abs());
+                }
+            }
+            if !largest.is_finite() || !f.is_finite() {
+                return Err(QpFailure::Numerical);
+            }
+            if largest <= settings.tolerance {
+                return Ok(iteration);
+            }
+            self.newton_step(h)?;
+            // Projected Armijo search along the Newton step.
+            let mut alpha = 1.0;
+            loop {
+                for i in 0..n {
+                    self.trial[i] = (u[i] + alpha * self.step[i]).clamp(lo[i], hi[i]);
+                }
+                let ft = self.objective(h, c, &self.trial);
+                let decrease: f64 = (0..n).map(|i| self.grad[i] * (u[i] - self.trial[i])).sum();
+                if ft <= f - 1e-4 * decrease || alpha < 1e-10 {
+                    u.copy_from_slice(&self.trial);
+                    f = ft;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+        }
+        Err(QpFailure::IterationCap)
+    }
+
+    /// `step` = the Newton step on the free variables (`H_FF d = −g_F`), 0 on the others.
+    fn newton_step(&mut self, h: &[f64]) -> Result<(), QpFailure> {
+        let n = self.n;
+        let m = self.free.len();
+        // Cholesky of H_FF into the leading m × m of `chol` (row-major, lower).
+        for a in 0..m {
+            for b in 0..=a {
+                let mut s = h[self.free[a] * n + self.free[b]];
+                for k in 0..b {
+                    s -= self.chol[a * n + k] * self.chol[b * n + k];
+                }
+                if a == b {
+                    if s.is_nan() || s <= 0.0 {
+                        return Err(QpFailure::Numerical);
+                    }
+                    self.chol[a * n + a] = s.sqrt();
+                } else {
+                    self.chol[a * n + b] = s / self.chol[b * n + b];
+                }
+            }
+        }
+        // Forward then backward substitution.
+        for a in 0..m {
+            let mut s = -self.grad[self.free[a]];
+            for k in 0..a {
+                s -= self.chol[a * n + k] * self.rhs[k];
+            }
+            self.rhs[a] = s / self.chol[a * n + a];
+        }
+        for a in (0..m).rev() {
+            let mut s = self.rhs[a];
+            for k in a + 1..m {
+                s -= self.chol[k * n + a] * self.rhs[k];
+            }
+            self.rhs[a] = s / self.chol[a * n + a];
+        }
+        self.step.iter_mut().for_each(|d| *d = 0.0);
+        for a in 0..m {
+            self.step[self.free[a]] = self.rhs[a];
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The exact solution by enumeration of the active sets: every assignment of each variable to
+    /// lower bound, upper bound or free, the free ones from the linear system, kept when feasible
+    /// and optimal (KKT signs). An independent reference for small problems.
+    fn brute_force(n: usize, h: &[f64], c: &[f64], lo: &[f64], hi: &[f64]) -> Vec<f64> {
+        let mut best: Option<(f64, Vec<f64>)> = None;
+        for code in 0..3usize.pow(n as u32) {
+            let mut u = vec![0.0; n];
+            let mut free = Vec::new();
+            let mut k = code;
+            for i in 0..n {
+                match k % 3 {
+                    0 => u[i] = lo[i],
+                    1 => u[i] = hi[i],
+                    _ => free.push(i),
+                }
+                k /= 3;
+            }
+            // Solve H_FF u_F = −c_F − H_FB u_B by Gaussian elimination.
+            let m = free.len();
+            let mut a = vec![0.0; m * (m + 1)];
+            for (r, &i) in free.iter().enumerate() {
+                for (s, &j) in free.iter().enumerate() {
+                    a[r * (m + 1) + s] = h[i * n + j];
+                }
+                let fixed: f64 = (0..n)
+                    .filter(|j| !free.contains(j))
+                    .map(|j| h[i * n + j] * u[j])
+                    .sum();
+                a[r * (m + 1) + m] = -c[i] - fixed;
+            }
+            for p in 0..m {
+                let piv = a[p * (m + 1) + p];
+                for r in 0..m {
+                    if r != p {
+                        let f = a[r * (m + 1) + p] / piv;
+                        for s in 0..=m {
+                            a[r * (m + 1) + s] -= f * a[p * (m + 1) + s];
+                        }
+                    }
+                }
+            }
+            for (r, &i) in free.iter().enumerate() {
+                u[i] = a[r * (m + 1) + m] / a[r * (m + 1) + r];
+            }
+            if (0..n).any(|i| u[i] < lo[i] - 1e-12 || u[i] > hi[i] + 1e-12) {
+                continue;
+            }
+            let f: f64 = (0..n)
+                .map(|i| u[i] * (0.5 * (0..n).map(|j| h[i * n + j] * u[j]).sum::<f64>() + c[i]))
+                .sum();
+            if best.as_ref().is_none_or(|(b, _)| f < *b) {
+                best = Some((f, u));
+            }
+        }
+        best.unwrap().1
+    }
+
+    fn random_problem(rng: &mut ChaCha8Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let m: Vec<f64> = (0..n * n).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let mut h = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                h[i * n + j] = (0..n).map(|k| m[k * n + i] * m[k * n + j]).sum::<f64>();
+            }
+            h[i * n + i] += 0.1;
+        }
+        let c: Vec<f64> = (0..n).map(|_| rng.gen_range(-3.0..3.0)).collect();
+        let lo: Vec<f64> = (0..n).map(|_| rng.gen_range(-1.0..0.0)).collect();
+        let hi: Vec<f64> = lo.iter().map(|l| l + rng.gen_range(0.1..2.0)).collect();
+        (h, c, lo, hi)
+    }
+
+    #[test]
+    fn matches_the_enumerated_active_sets() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let settings = Settings {
+            max_iterations: 50,
+            tolerance: 1e-10,
+        };
+        for trial in 0..300 {
+            let n = 1 + trial % 6;
+            let (h, c, lo, hi) = random_problem(&mut rng, n);
+            let exact = brute_force(n, &h, &c, &lo, &hi);
+            let mut qp = BoxQp::new(n);
+            let mut u = vec![0.0; n];
+            qp.solve(&h, &c, &lo, &hi, &mut u, settings)
+                .unwrap_or_else(|e| panic!("trial {trial}: {e:?}"));
+            for (a, b) in u.iter().zip(&exact) {
+                assert!((a - b).abs() < 1e-7, "trial {trial}: {u:?} vs {exact:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn failures_are_reported() {
+        let mut qp = BoxQp::new(2);
+        let settings = Settings {
+            max_iterations: 20,
+            tolerance: 1e-12,
+        };
+        let h = [1.0, 0.0, 0.0, 1.0];
+        let mut u = [0.0, 0.0];
+        assert_eq!(
+            qp.solve(&h, &[1.0, 1.0], &[0.0, 1.0], &[1.0, 0.0], &mut u, settings),
+            Err(QpFailure::Infeasible)
+        );
+        assert_eq!(
+            qp.solve(
+                &h,
+                &[f64::NAN, 1.0],
+                &[-1.0, -1.0],
+                &[1.0, 1.0],
+                &mut u,
+                settings
+            ),
+            Err(QpFailure::Numerical)
+        );
+        let indefinite = [-1.0, 0.0, 0.0, 1.0];
+        assert_eq!(
+            qp.solve(
+                &indefinite,
+                &[0.1, 0.1],
+                &[-1.0, -1.0],
+                &[1.0, 1.0],
+                &mut u,
+                settings
+            ),
+            Err(QpFailure::Numerical)
+        );
+        let none = Settings {
+            max_iterations: 0,
+            ..settings
+        };
+        assert_eq!(
+            qp.solve(&h, &[1.0, 1.0], &[-5.0, -5.0], &[5.0, 5.0], &mut u, none),
+            Err(QpFailure::IterationCap)
+        );
+    }
+}
