@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{bfd503ea-2116-1744-286a-6d591843232e}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{f87f3857-c9f7-8ab6-61c2-a6f9e254cbc0}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeatController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -312,58 +312,62 @@
       <Real start="1e-10" unit="m2" min="1e-16"/>
     </ScalarVariable>
     <!-- 59 -->
-    <ScalarVariable name="mpc_inverse" valueReference="6" description="MPC: the inverse that turns its force into a current (exact, or an ANFIS model of resources/)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="MpcInverse" start="0"/>
+    <ScalarVariable name="mpc_max_iterations" valueReference="6" description="MPC: iteration cap of each QP solve; a solve that reaches it uses sh_add for that sample (counted in fallback_count)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="30" min="1" max="1000"/>
     </ScalarVariable>
     <!-- 60 -->
+    <ScalarVariable name="mpc_inverse" valueReference="7" description="MPC: the inverse that turns its force into a current (exact, or an ANFIS model of resources/)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="MpcInverse" start="0"/>
+    </ScalarVariable>
+    <!-- 61 -->
     <ScalarVariable name="inverse_model" valueReference="0" description="Inverse model of a strategy that reads one: empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json in resources/); else a file name in resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 62 -->
     <ScalarVariable name="I_max_in_use" valueReference="50" description="The value of I_max in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="A" min="1e-6"/>
     </ScalarVariable>
-    <!-- 62 -->
-    <ScalarVariable name="reference_in_use" valueReference="7" description="The value of reference in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 63 -->
+    <ScalarVariable name="reference_in_use" valueReference="8" description="The value of reference in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Enumeration declaredType="Reference"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 64 -->
     <ScalarVariable name="omega_o_in_use" valueReference="51" description="The value of omega_o in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s" min="1e-9"/>
     </ScalarVariable>
-    <!-- 64 -->
+    <!-- 65 -->
     <ScalarVariable name="k_p_in_use" valueReference="52" description="The value of k_p in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/s2" min="0"/>
     </ScalarVariable>
-    <!-- 65 -->
+    <!-- 66 -->
     <ScalarVariable name="k_d_in_use" valueReference="53" description="The value of k_d in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/s" min="0"/>
     </ScalarVariable>
-    <!-- 66 -->
+    <!-- 67 -->
     <ScalarVariable name="disturbance_gain_in_use" valueReference="54" description="The value of disturbance_gain in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1" min="0"/>
     </ScalarVariable>
-    <!-- 67 -->
+    <!-- 68 -->
     <ScalarVariable name="washout_cutoff_in_use" valueReference="55" description="The value of washout_cutoff in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s" min="1e-9"/>
     </ScalarVariable>
-    <!-- 68 -->
+    <!-- 69 -->
     <ScalarVariable name="saturation_aware_in_use" valueReference="2" description="The value of saturation_aware in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- 69 -->
+    <!-- 70 -->
     <ScalarVariable name="b0_in_use" valueReference="56" description="The value of b0 in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/kg"/>
     </ScalarVariable>
-    <!-- 70 -->
+    <!-- 71 -->
     <ScalarVariable name="sh_add_crossover_in_use" valueReference="57" description="The value of sh_add_crossover in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s" min="1e-9"/>
     </ScalarVariable>
-    <!-- 71 -->
+    <!-- 72 -->
     <ScalarVariable name="lqr_q_stroke_in_use" valueReference="58" description="The value of lqr_q_stroke in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/s4" min="1e-12"/>
     </ScalarVariable>
-    <!-- 72 -->
+    <!-- 73 -->
     <ScalarVariable name="lqr_r_force_in_use" valueReference="59" description="The value of lqr_r_force in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/kg2" min="1e-18"/>
     </ScalarVariable>
@@ -384,7 +388,6 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
-      <Unknown index="61"/>
       <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
@@ -396,6 +399,7 @@
       <Unknown index="70"/>
       <Unknown index="71"/>
       <Unknown index="72"/>
+      <Unknown index="73"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -2,8 +2,8 @@
 //! available) and pack every FMU and `SeatSuspension.ssp` into `dist/`.
 //! `--update-model-descriptions` instead rewrites the reviewed copies in `modelDescription/` (a test
 //! fails while they differ from the code). `export train` trains inverse damper models; `export
-//! table2` runs the paper-scale Table 2 protocol; `export tune` tunes controller parameters through
-//! the native co-simulation master.
+//! table2` runs the paper-scale Table 2 protocol. (Tuning the controller is `tune` of the native
+//! master, `validation/native-master`.)
 
 use std::path::PathBuf;
 
@@ -16,7 +16,6 @@ mod closed_loop;
 mod crosscheck;
 mod stamp;
 mod train;
-mod tune;
 
 use train::Plan;
 
@@ -128,8 +127,6 @@ enum Command {
         #[arg(long)]
         i_max: Option<f64>,
     },
-    /// Tune named SeatController parameters with ICSA through the native co-simulation master.
-    Tune(Box<tune::TuneArgs>),
 }
 
 fn plan(trainers: Vec<Trainer>, a: &TrainArgs) -> Result<Plan> {
@@ -268,7 +265,15 @@ fn pack(cli: Cli) -> Result<()> {
     for entry in &mr_seat_fmu::MODELS {
         let info = (entry.info)();
         let fmu = out.join(format!("{}.fmu", info.identifier));
-        let resources = train::resources(info.resources, &models)?;
+        let mut resources = train::resources(info.resources, &models)?;
+        resources.extend(
+            mr_seat_fmu::generated_resources(info.identifier)
+                .into_iter()
+                .map(|(path, bytes)| export::Entry {
+                    path: path.to_owned(),
+                    bytes,
+                }),
+        );
         let mut files = export::entries(info, &library, resources);
         files.extend(export::platforms::entries(info.identifier, &others));
         export::write_fmu(&fmu, &files)?;
@@ -294,7 +299,6 @@ fn main() -> Result<()> {
     match cli.command {
         None if cli.update_model_descriptions => update_model_descriptions(),
         None => pack(cli),
-        Some(Command::Tune(args)) => tune::run(*args),
         Some(Command::ClosedLoop {
             series,
             models,

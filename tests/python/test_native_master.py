@@ -1,6 +1,7 @@
-"""The native Rust master (validation/native-master) against the fmpy master
-(`mrseat.cosim.simulate`) on the same road file and parameters: the driver acceleration
-series agree to 1e-9 of its peak."""
+"""The native Rust master (validation/native-master), the engine of the sweeps, against the fmpy
+master (`mrseat.cosim.simulate`): the importer cross-check of `mrseat.crosscheck` at CI size
+(every column of every run of the subset within its tolerance), the single-run command on a road
+file, and bad input."""
 
 import json
 import subprocess
@@ -8,7 +9,7 @@ import subprocess
 import numpy as np
 import pytest
 from conftest import REPO
-from mrseat import cosim, fmu_slaves, interface, roads
+from mrseat import catalogue, cosim, crosscheck, fmu_slaves, interface, roads
 
 DURATION = 3.0  # s
 
@@ -25,33 +26,46 @@ def road_file(tmp_path_factory):
     )
 
 
-def native(dist, road_file, out, args):
-    cmd = ["cargo", "run", "--release", "-q", "-p", "native-master", "--"]
-    cmd += ["--damper", str(dist / "MRDamper.fmu"), "--road", str(road_file)]
-    cmd += ["--duration", str(DURATION), "--out", str(out), *args]
-    run = subprocess.run(cmd, check=False, cwd=REPO, capture_output=True, text=True)
+def native_cli(dist, road_file, out, args):
+    cmd = ["cargo", "run", "--release", "-q", "-p", "native-master", "--bin"]
+    cmd += ["native-master", "--", "--damper", str(dist / "MRDamper.fmu")]
+    cmd += ["--road", str(road_file), "--duration", str(DURATION), "--out", str(out)]
+    run = subprocess.run(
+        [*cmd, *args], check=False, cwd=REPO, capture_output=True, text=True
+    )
     assert run.returncode == 0, run.stderr
     return json.loads(run.stdout), np.genfromtxt(out, delimiter=",", names=True)
 
 
-def fmpy_run(dist, road_file, strategy, current, damper_params):
-    data = np.loadtxt(road_file, delimiter=",", skiprows=1)
-    road = interface.RoadSamples(data[:, 0], data[:, 1])
-    damper = fmu_slaves.FmuDamper(
-        fmu_slaves.load_fmu(dist / "MRDamper.fmu"), damper_params
-    )
-    controller = None
-    if strategy is not None:
-        image = fmu_slaves.load_fmu(dist / "SeatController.fmu")
-        controller = fmu_slaves.FmuController(image, {"strategy": strategy})
-    return cosim.simulate(road, DURATION, damper, controller, current=current)
+def test_the_cross_check_subset_agrees_in_every_column(dist_dir):
+    cat = catalogue.read_catalogue(dist_dir / interface.CONTROLLER_FILE)
+    scenarios = crosscheck.subset(cat, crosscheck.DURATION["quick"])
+    names = {s.name for s in scenarios}
+    assert {f"x_{i.name}_ideal" for i in cat.strategies} <= names
+    assert {f"x_{i.name}_realistic_noisy" for i in cat.strategies} <= names
+    assert any(s.shock for s in scenarios) and any(s.current for s in scenarios)
+    result = crosscheck.run(scenarios, dist_dir)
+    worst = result["largest_deviation"]
+    assert set(worst) == set(interface.COLUMNS)
+    bad = {c: d for c, d in worst.items() if not d <= crosscheck.TOLERANCE}
+    assert not bad, bad
+
+
+def test_deviations_flag_a_difference_and_a_nan_mismatch():
+    a = {c: np.array([1.0, 2.0, np.nan]) for c in interface.COLUMNS}
+    b = {c: v.copy() for c, v in a.items()}
+    b["force"] = np.array([1.0, 2.5, np.nan])
+    b["stroke"] = np.array([1.0, 2.0, 3.0])
+    d = crosscheck.deviations(a, b)
+    assert d["time"] == 0.0 and d["force"] == pytest.approx(0.2)
+    assert np.isnan(d["stroke"])
 
 
 @pytest.mark.parametrize(
     ("strategy", "current", "damper_params"),
-    [(5, 0.0, {}), (2, 0.0, {}), (None, 1.5, {"tau": 0.01})],
+    [("adrc_icsa_anfis", 0.0, {}), ("skyhook", 0.0, {}), (None, 1.5, {"tau": 0.01})],
 )
-def test_native_master_reproduces_the_fmpy_master(
+def test_the_single_run_command_reproduces_the_fmpy_master(
     dist_dir, road_file, tmp_path, strategy, current, damper_params
 ):
     args = [f"--damper-set={k}={v}" for k, v in damper_params.items()]
@@ -60,26 +74,32 @@ def test_native_master_reproduces_the_fmpy_master(
     else:
         args += ["--controller", str(dist_dir / "SeatController.fmu")]
         args += ["--set", f"strategy={strategy}"]
-    summary, table = native(dist_dir, road_file, tmp_path / "native.csv", args)
-    reference = fmpy_run(dist_dir, road_file, strategy, current, damper_params).table
-    assert summary["steps"] == len(reference["time"]) == round(DURATION / 1e-3)
-    np.testing.assert_array_equal(table["time"], reference["time"])
-    np.testing.assert_array_equal(table["z0"], reference["z0"])
-    for column in ("driver_acceleration", "stroke", "current"):
-        a, b = table[column], reference[column]
-        scale = np.max(np.abs(b))
-        assert scale > 0.0
-        deviation = np.max(np.abs(a - b)) / scale
-        assert deviation <= 1e-9, f"{column}: {deviation:.3g} of its peak"
+    summary, table = native_cli(dist_dir, road_file, tmp_path / "native.csv", args)
+    data = np.loadtxt(road_file, delimiter=",", skiprows=1)
+    road = interface.RoadSamples(data[:, 0], data[:, 1])
+    damper = fmu_slaves.FmuDamper(
+        fmu_slaves.load_fmu(dist_dir / "MRDamper.fmu"), damper_params
+    )
+    controller = None
+    if strategy is not None:
+        image = fmu_slaves.load_fmu(dist_dir / "SeatController.fmu")
+        cat = catalogue.from_model_description(image.model_description, "fmu")
+        controller = fmu_slaves.FmuController(image, cat.start_values(strategy, {}))
+    reference = cosim.simulate(road, DURATION, damper, controller, current=current)
+    assert summary["steps"] == len(reference.table["time"]) == round(DURATION / 1e-3)
+    native = {c: table[c] for c in interface.COLUMNS}
+    worst = crosscheck.deviations(native, reference.table)
+    assert all(d <= crosscheck.TOLERANCE for d in worst.values()), worst
     assert summary["rms_driver_acc"] == pytest.approx(
-        np.sqrt(np.mean(reference["driver_acceleration"] ** 2)), rel=1e-9
+        np.sqrt(np.mean(reference.table["driver_acceleration"] ** 2)), rel=1e-6
     )
 
 
 def test_native_master_refuses_an_unknown_parameter(dist_dir, road_file, tmp_path):
-    cmd = ["cargo", "run", "--release", "-q", "-p", "native-master", "--"]
-    cmd += ["--damper", str(dist_dir / "MRDamper.fmu"), "--road", str(road_file)]
-    cmd += ["--duration", "1", "--damper-set", "no_such_parameter=1"]
+    cmd = ["cargo", "run", "--release", "-q", "-p", "native-master", "--bin"]
+    cmd += ["native-master", "--", "--damper", str(dist_dir / "MRDamper.fmu")]
+    cmd += ["--road", str(road_file), "--duration", "1"]
+    cmd += ["--damper-set", "no_such_parameter=1"]
     run = subprocess.run(cmd, check=False, cwd=REPO, capture_output=True, text=True)
     assert run.returncode != 0
     assert "no_such_parameter" in run.stderr

@@ -294,3 +294,110 @@ def test_shock_road_is_the_scenarios_bump(tmp_path, dist_dir, controller_fmu_pat
     assert bump.max() == pytest.approx(roads.BUMP_HEIGHT, rel=1e-3)
     centre = road.t[np.argmax(bump)]
     assert centre == pytest.approx(0.5 + 0.5 * (2.0 - 0.5), abs=2e-3)
+
+
+# --------------------------------------------------------------------------- the causal ceiling
+
+
+def test_the_predicted_road_is_seen_for_the_preview_then_held():
+    from mrseat.optimum import ceiling
+
+    road = np.arange(10.0)
+    np.testing.assert_array_equal(
+        ceiling.predicted_road(road, 2, 4, 0), [2.0, 2.0, 2.0, 2.0, 2.0]
+    )
+    np.testing.assert_array_equal(
+        ceiling.predicted_road(road, 2, 4, 2), [2.0, 3.0, 4.0, 4.0, 4.0]
+    )
+    # Beyond the span's end: held at its last sample.
+    np.testing.assert_array_equal(
+        ceiling.predicted_road(road, 7, 4, 9), [7.0, 8.0, 9.0, 9.0, 9.0]
+    )
+
+
+def test_the_box_qp_meets_the_bounds_and_the_optimality_conditions():
+    from mrseat.optimum import ceiling
+
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        a = rng.normal(size=(6, 6))
+        h = a @ a.T + 0.1 * np.eye(6)
+        g = rng.normal(size=6)
+        lo, hi = -rng.uniform(0.1, 1.0, 6), rng.uniform(0.1, 1.0, 6)
+        d = ceiling.box_qp(h, g, lo, hi)
+        assert np.all(d >= lo - 1e-12) and np.all(d <= hi + 1e-12)
+        grad = h @ d + g
+        free = (d > lo + 1e-9) & (d < hi - 1e-9)
+        assert np.all(np.abs(grad[free]) < 1e-8)
+        assert np.all(grad[d <= lo + 1e-9] >= -1e-8)
+        assert np.all(grad[d >= hi - 1e-9] <= 1e-8)
+
+
+def test_a_decision_reaches_the_cost_ipopt_finds_with_the_exact_hessian():
+    """The Gauss–Newton decision against IPOPT (exact Hessian) on the same NLP, from the same
+    start: within 0.1 % of its cost (independent check of the ceiling's solver)."""
+    import casadi as ca
+    from mrseat.optimum import ceiling
+    from mrseat.optimum.model import Model
+    from mrseat.optimum.windows import Replay
+
+    road_mm = _road_mm(_road(2.0, 1))
+    params = (SeatParams(), bouc_wen_ref.DamperParams())
+    model = Model(*params, wk=False)
+    exact = Replay(Model(*params, wk=True))
+    states, _, _ = exact.run(
+        exact.model.initial_state(), np.full(300, 2.7), road_mm[:301]
+    )
+    s0 = states[: model.n_x, -1]
+    n = 10
+    solver = ceiling.DecisionSolver(model, n, jit=False)
+    road = ceiling.predicted_road(road_mm, 300, n * 10, 0)
+    guess = np.full(n, 2.7)
+    u, _, ok = solver.solve(s0, road, guess)
+    assert ok
+    r = np.asarray(solver._residuals(s0, road, ceiling.EPS, u)).ravel()
+    ours = float(r @ r) / r.size
+    x = ca.MX.sym("u", n)
+    rx = solver._residuals(s0, road, ceiling.EPS, x)
+    ipopt = ca.nlpsol(
+        "check",
+        "ipopt",
+        {"x": x, "f": ca.sumsqr(rx) / (n * 10)},
+        {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"},
+    )
+    best = float(ipopt(x0=guess, lbx=0.0, ubx=3.0)["f"])
+    assert ours <= best * 1.001, (ours, best)
+
+
+def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_dir):
+    """CI size: the optimum matrix's quick runs, then the ceiling's, with its checks."""
+    from mrseat.optimum import ceiling_matrix, matrix
+
+    optimum = tmp_path / "optimum"
+    assert (
+        matrix.main(
+            ["--dist", str(dist_dir), "--out", str(optimum), "--quick", "--seeds", "0"]
+        )
+        == 0
+    )
+    out = tmp_path / "ceiling"
+    code = ceiling_matrix.main(
+        [
+            "--dist",
+            str(dist_dir),
+            "--optimum",
+            str(optimum),
+            "--out",
+            str(out),
+            "--quick",
+        ]
+    )
+    summary = json.loads((out / "ceiling.json").read_text())
+    assert code == 0, summary["failures"]
+    assert set(summary["roads"]) == set(matrix.ROADS)
+    for road in summary["roads"].values():
+        previews = sorted(r["preview"] for r in road["runs"] if r["horizon"] == 0.1)
+        assert previews == list(ceiling_matrix.PREVIEWS)
+        for run in road["runs"]:
+            assert np.isfinite(run["gap_share"])
+            assert run["fmu_replay"] >= road["optimum"]

@@ -249,17 +249,17 @@ def test_best_passive_picks_the_lowest_mean_over_seeds():
     assert best[0]["seeds"] == 2
 
 
-def test_run_scenario_records_a_broken_fmu(tmp_path):
+def test_run_chunk_records_a_broken_fmu(tmp_path):
     broken = tmp_path / interface.DAMPER_FILE
     broken.write_text("not an FMU")
-    record = sweep.run_scenario(
-        Scenario(**(BASE | {"duration": 2.0, "drop_first": 0.5})), broken, None
+    [record] = sweep.run_chunk(
+        [Scenario(**(BASE | {"duration": 2.0, "drop_first": 0.5}))], broken, None
     )
     assert record.status == "failed"
-    assert "scenario 'case'" in record.error and "cannot read FMU" in record.error
+    assert "scenario 'case'" in record.error and str(broken) in record.error
 
 
-def test_sweep_isolates_failures(tmp_path, damper_fmu_path):
+def test_sweep_isolates_failures(tmp_path, damper_fmu_path, capsys):
     dist = tmp_path / "dist"
     dist.mkdir()
     shutil.copy(
@@ -275,14 +275,8 @@ def test_sweep_isolates_failures(tmp_path, damper_fmu_path):
         Scenario(name="no_controller", strategy="adrc_icsa_anfis", **short),
         Scenario(name="good_too", current=2.0, **short),
     ]
-    lines = []
     result = sweep.run_sweep(
-        scenarios,
-        dist,
-        tmp_path / "out",
-        workers=2,
-        series=["good*"],
-        progress=lines.append,
+        scenarios, dist, tmp_path / "out", workers=2, series=["good*"]
     )
     status = {r.name: r.status for r in result.records}
     assert status == {
@@ -292,7 +286,6 @@ def test_sweep_isolates_failures(tmp_path, damper_fmu_path):
         "no_controller": "skipped",
         "good_too": "ok",
     }
-    assert len(lines) == 5 and all(line.startswith("[") for line in lines)
     failed = {r.name: r for r in result.failed}
     mid_run = failed["diverges"]
     assert (
@@ -316,6 +309,9 @@ def test_sweep_isolates_failures(tmp_path, damper_fmu_path):
     assert load_scenarios(out / "scenarios.json") == scenarios
     best = list(csv.DictReader((out / "best_passive.csv").open()))
     assert [float(b["current"]) for b in best] in ([1.0], [2.0])
+    printed = capsys.readouterr().out
+    assert "sweep: 5 of 5 runs in" in printed
+    assert "diverges: FAILED" in printed and "refused: FAILED" in printed
 
 
 def test_cli_on_a_running_scheduler_and_a_missing_dist(tmp_path, dist_dir, capsys):

@@ -33,9 +33,7 @@ def variables(md):
     params = [v for v in md.modelVariables if v.causality == "parameter"]
     inputs = [v for v in md.modelVariables if v.causality == "input"]
     outputs = [
-        v
-        for v in md.modelVariables
-        if v.causality in ("output", "calculatedParameter")
+        v for v in md.modelVariables if v.causality in ("output", "calculatedParameter")
     ]
     return params, inputs, outputs
 
@@ -115,9 +113,14 @@ def configurations(md) -> list[dict]:
     params = {v.name: v for v in variables(md)[0]}
     if "preset" not in params:
         return [{}]
-    items = lambda name: [int(i.value) for i in params[name].declaredType.items]  # noqa: E731
+
+    def items(name):
+        return [int(i.value) for i in params[name].declaredType.items]
+
     code = {i.name: int(i.value) for i in params["strategy"].declaredType.items}
-    strategies = [code[s] for s in ("sh_add", "adrc_icsa_anfis", "adrc_exact", "lqr_clipped")]
+    strategies = [
+        code[s] for s in ("sh_add", "adrc_icsa_anfis", "adrc_exact", "lqr_clipped")
+    ]
     out = []
     for preset in items("preset"):
         for sensors, cab in ((0, False), (1, False), (1, True)):
@@ -172,7 +175,7 @@ def test_the_in_use_values_are_the_start_values_by_default(dist_dir, unzipped):
     path = dist_dir / "SeatController.fmu"
     md = read_model_description(str(path))
     params = {v.name: v for v in variables(md)[0]}
-    _, inputs, outputs = variables(md)
+    _, _, outputs = variables(md)
     in_use = [v for v in outputs if v.causality == "calculatedParameter"]
     assert in_use, "the controller declares its values in use"
     fmu = FMU2Slave(

@@ -185,7 +185,7 @@ fn bad_parameters_are_refused_with_a_message() {
     let import = import("SeatController");
     let mut c = import.instantiate_cs("bad-params", false, true).unwrap();
     for (name, bad) in [
-        ("strategy", 10),
+        ("strategy", 99),
         ("preset", 3),
         ("sensors", -1),
         ("reference", 7),

@@ -17,7 +17,7 @@ fn shown(kind: Kind, v: f64) -> String {
             .find(|i| f64::from(i.code) == v)
             .map_or(v.to_string(), |i| i.name.to_owned()),
         Kind::Boolean => (v != 0.0).to_string(),
-        Kind::Real => v.to_string(),
+        Kind::Real | Kind::Integer => v.to_string(),
     }
 }
 

@@ -56,6 +56,28 @@ pub fn model_files() -> Vec<&'static str> {
     files
 }
 
+/// The file in `resources/` that lists the strategies with their facts (the report's labels,
+/// families and default colours come from it).
+pub const STRATEGY_CATALOGUE: &str = "strategies.json";
+
+/// `resources/strategies.json`: every strategy's code, item name, short label, family and
+/// description, from the strategy table.
+pub fn strategy_catalogue() -> String {
+    let rows: Vec<serde_json::Value> = STRATEGIES
+        .iter()
+        .map(|f| {
+            serde_json::json!({
+                "code": f.code,
+                "name": f.name,
+                "label": f.label,
+                "family": f.family.name(),
+                "description": f.description,
+            })
+        })
+        .collect();
+    serde_json::to_string_pretty(&rows).expect("the catalogue serializes") + "\n"
+}
+
 const fn measurement(name: &'static str, d: &'static str, unit: &'static str) -> Variable {
     fmi2_slave::table::real(name)
         .describe(d)
@@ -217,6 +239,16 @@ fn variable(r: &'static Param, next: &mut [u32; 4], in_use: bool) -> (Variable, 
                 v = v.start_real(start);
             }
             (v, BaseType::Real)
+        }
+        Kind::Integer => {
+            let mut v = fmi2_slave::table::integer(name);
+            if let (Some(lo), Some(hi)) = (r.min, r.max) {
+                v = v.range_integer(lo as i32, hi as i32);
+            }
+            if !in_use {
+                v = v.start_integer(start as i32);
+            }
+            (v, BaseType::Integer)
         }
         Kind::Boolean => {
             let v = fmi2_slave::table::boolean(name);

@@ -15,4 +15,16 @@ pub static MODELS: [ModelEntry; 3] = [
     entry::<seatcab_fmu::SeatCabFmu>(),
 ];
 
+/// Files a model's `resources/` holds that the packer generates from the code (beside the trained
+/// models `ModelInfo::resources` names): `(file name, contents)`.
+pub fn generated_resources(identifier: &str) -> Vec<(&'static str, Vec<u8>)> {
+    match identifier {
+        "SeatController" => vec![(
+            controller_fmu::STRATEGY_CATALOGUE,
+            controller_fmu::strategy_catalogue().into_bytes(),
+        )],
+        _ => Vec::new(),
+    }
+}
+
 fmi2_slave::export_fmi2!(MODELS);

@@ -11,5 +11,6 @@ mod plant;
 mod road;
 
 pub use params::{ParamError, PlantParams};
+pub use pcg64::Pcg64;
 pub use plant::{Plant, PlantState, continuous_matrices};
 pub use road::{Bump, Road, RoadError, RoadSpec, psd_level};

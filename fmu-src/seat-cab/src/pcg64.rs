@@ -1,6 +1,8 @@
 //! NumPy's default bit generator, bit for bit: `numpy.random.default_rng(seed)` is PCG64 (XSL-RR
 //! 128/64) seeded through `SeedSequence(seed)`; `uniform` draws `(next_u64 >> 11) · 2⁻⁵³`. The road
-//! generator uses it so that a seed gives the same road here as in `validation/mrseat/roads.py`.
+//! generator uses it so that a seed gives the same road here as in `validation/mrseat/roads.py`,
+//! and the sensor noise of the native master the same stream as `mrseat.sensors`
+//! (`default_rng([seed, key])`, [`Pcg64::from_words`]).
 
 const INIT_A: u32 = 0x43b0_d7e5;
 const MULT_A: u32 = 0x931e_8875;
@@ -26,14 +28,18 @@ fn mix(x: u32, y: u32) -> u32 {
     r ^ (r >> XSHIFT)
 }
 
-/// `SeedSequence(seed).generate_state(4, uint64)`.
-fn seed_state(seed: u64) -> [u64; 4] {
-    // The seed's 32-bit words, least significant first (one word for a seed below 2^32, also 0).
-    let entropy: Vec<u32> = if seed >> 32 == 0 {
+/// The 32-bit words NumPy makes of a seed, least significant first (one word below 2^32, also 0).
+fn words(seed: u64) -> Vec<u32> {
+    if seed >> 32 == 0 {
         vec![seed as u32]
     } else {
         vec![seed as u32, (seed >> 32) as u32]
-    };
+    }
+}
+
+/// `SeedSequence(entropy).generate_state(4, uint64)` for at most 4 entropy words.
+fn seed_state(entropy: &[u32]) -> [u64; 4] {
+    assert!(entropy.len() <= POOL, "at most {POOL} entropy words");
     let mut hash = INIT_A;
     let mut pool = [0u32; POOL];
     for (i, slot) in pool.iter_mut().enumerate() {
@@ -47,7 +53,7 @@ fn seed_state(seed: u64) -> [u64; 4] {
             }
         }
     }
-    // A u64 seed has at most 2 words, fewer than the pool's 4: no word is left to mix in.
+    // At most 4 words, the pool's size: no word is left to mix in.
     let mut hash = INIT_B;
     let mut words = [0u32; 8];
     for (i, w) in words.iter_mut().enumerate() {
@@ -67,7 +73,12 @@ pub struct Pcg64 {
 impl Pcg64 {
     /// `numpy.random.default_rng(seed)`.
     pub fn new(seed: u64) -> Self {
-        let s = seed_state(seed);
+        Self::from_words(&words(seed))
+    }
+
+    /// `numpy.random.default_rng([w0, w1, …])` with every entry below 2^32 (at most 4).
+    pub fn from_words(entropy: &[u32]) -> Self {
+        let s = seed_state(entropy);
         let init_state = (s[0] as u128) << 64 | s[1] as u128;
         let init_seq = (s[2] as u128) << 64 | s[3] as u128;
         let mut rng = Pcg64 {
@@ -89,9 +100,14 @@ impl Pcg64 {
         ((self.state >> 64) as u64 ^ self.state as u64).rotate_right((self.state >> 122) as u32)
     }
 
+    /// `Generator.random()`: `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+
     /// `Generator.uniform(low, high)`.
     pub fn uniform(&mut self, low: f64, high: f64) -> f64 {
-        low + (high - low) * ((self.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0))
+        low + (high - low) * self.next_f64()
     }
 }
 
@@ -100,6 +116,36 @@ mod tests {
     use super::*;
 
     /// Reference: `numpy.random.default_rng(seed).bit_generator.random_raw(3)` (NumPy 2.4.6).
+    /// Reference: `numpy.random.default_rng([seed, 2631]).bit_generator.random_raw(3)` (NumPy
+    /// 2.4.6) and `.random(1)` of the same seed.
+    #[test]
+    fn word_list_seeds_match_numpy() {
+        let want: [(u32, [u64; 3]); 2] = [
+            (
+                0,
+                [
+                    5985021375604492032,
+                    827602099545189558,
+                    11540851292999980514,
+                ],
+            ),
+            (
+                5,
+                [
+                    13117250136611068141,
+                    8858818431364753898,
+                    3241806796878680980,
+                ],
+            ),
+        ];
+        for (seed, raw) in want {
+            let mut rng = Pcg64::from_words(&[seed, 2631]);
+            let got: Vec<u64> = (0..3).map(|_| rng.next_u64()).collect();
+            assert_eq!(got, raw, "seed {seed}");
+        }
+        assert_eq!(Pcg64::from_words(&[5, 2631]).next_f64(), 0.711087554757475);
+    }
+
     #[test]
     fn matches_numpy_raw_draws() {
         for (seed, want) in REFERENCE {

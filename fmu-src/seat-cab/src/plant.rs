@@ -104,6 +104,13 @@ impl Plant {
         self.state.x[4] - self.state.x[5]
     }
 
+    /// The state's part `A X` of `z̈_b`, `z̈_s`, `z̈_c` (m/s²) of Eq. 1 (the road and the force add
+    /// `B U`; the driver's has no such term).
+    pub fn state_accelerations(&self) -> [f64; 3] {
+        let acc = self.a * Vec6::from(self.state.x);
+        [acc[3], acc[4], acc[5]]
+    }
+
     /// `z̈_b`, `z̈_s`, `z̈_c` (m/s²) of Eq. 1 at the present state with the road and the force of the
     /// last step: they depend on the state only, not on the present inputs.
     pub fn accelerations(&self) -> [f64; 3] {

@@ -1,71 +1,33 @@
-//! The coupled loop of `validation/src/mrseat/cosim.py` (`_simulate`), in Rust: fixed step `h`,
-//! `t_k = k h`, Gauss–Seidel within step `k` with the plant state exact at `t_k`:
+//! The coupled loop of `validation/src/mrseat/cosim.py` (`_simulate`), in Rust, on the plant of
+//! `seat_cab` (Eq. 1 stepped exactly): fixed step `h`, `t_k = k h`, Gauss–Seidel within step `k`
+//! with the plant state exact at `t_k`:
 //!
 //! 1. plant outputs at `t_k`: stroke `x_k`, its velocity `v_k`, `z_s`, `ż_s`;
 //! 2. damper: set `stroke`, `stroke_velocity`; `force` reads `F_k⁻` (current of the last step);
-//! 3. seat accelerometer `z̈_s(t_k⁻)` from Eq. (1) with `F_k⁻` (and, if the controller has a
-//!    `cab_acceleration` input, the cab floor's with `F_k⁻` and the road slope over the step);
+//! 3. seat accelerometer `z̈_s(t_k⁻)` from Eq. (1) with `F_k⁻` (and the cab floor's with `F_k⁻`
+//!    and the road slope over the step); with sensor noise, the seeded noise of `noise` is added
+//!    to the seat and cab accelerations and the stroke the controller is fed (the plant and the
+//!    table stay exact);
 //! 4. controller: set the measurements, read `current` `I_k`, `force_demand`,
-//!    `disturbance_estimate`, then `doStep` (without a controller: a constant current);
+//!    `disturbance_estimate`, `force_command`, then `doStep` (without a controller: a constant
+//!    current);
 //! 5. damper: set `current = I_k`, read `F_k⁺`, `doStep`, read the prediction `F̂_{k+1}`;
-//! 6. plant: the exact map over the step with the trapezoidal force hold `(F_k⁺ + F̂_{k+1})/2`
-//!    and the road linear from `z_0(t_k)` to `z_0(t_{k+1})`.
+//! 6. plant: the exact map over the step with the force held — `(F_k⁺ + F̂_{k+1})/2` (trapezoid,
+//!    the default) or `F_k⁺` (zero-order hold) — and the road linear from `z_0(t_k)` to `z_0(t_{k+1})`.
+
+use std::sync::Arc;
 
 use anyhow::{Context, Result, anyhow, bail};
 use fmi::CS;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
 use fmi_schema::fmi2::Causality;
+use seat_cab::{Plant, PlantParams, PlantState};
+use serde::Deserialize;
 
 use crate::fmu::{Assignment, Fmu};
-use crate::plant::{N_IN, N_OUT, N_STATES, PlantMap, SeatParams};
-use crate::road::Road;
-
-/// Columns of a run's table, as the fmpy master's `COLUMNS` (SI units).
-pub const COLUMNS: [&str; 14] = [
-    "time",
-    "z0",
-    "z_b",
-    "z_s",
-    "z_c",
-    "driver_acceleration",
-    "seat_acceleration",
-    "cab_acceleration",
-    "stroke",
-    "stroke_velocity",
-    "current",
-    "force",
-    "force_demand",
-    "disturbance_estimate",
-];
-
-/// One row per communication step (row `k` at `t_k⁺`, as the fmpy master records it).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Table {
-    pub rows: Vec<[f64; 14]>,
-    pub step: f64,
-}
-
-impl Table {
-    pub fn column(&self, name: &str) -> Result<Vec<f64>> {
-        let j = COLUMNS
-            .iter()
-            .position(|c| *c == name)
-            .ok_or_else(|| anyhow!("no column {name:?}"))?;
-        Ok(self.rows.iter().map(|r| r[j]).collect())
-    }
-
-    /// CSV with a header line, every value round-trip exact.
-    pub fn to_csv(&self) -> String {
-        let mut s = COLUMNS.join(",");
-        s.push('\n');
-        for r in &self.rows {
-            let line: Vec<String> = r.iter().map(|v| format!("{v:?}")).collect();
-            s.push_str(&line.join(","));
-            s.push('\n');
-        }
-        s
-    }
-}
+use crate::noise::{NoiseSpec, SensorNoise};
+use crate::road::RoadSource;
+use crate::table::{Field, Table, the_layout};
 
 /// What drives the damper current.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,6 +38,32 @@ pub enum Drive {
     Current(f64),
 }
 
+/// How the damper force is held over a step in the plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ForceHold {
+    /// `(F_k⁺ + F̂_{k+1})/2`: the step mean to second order.
+    #[default]
+    Trapezoid,
+    /// `F_k⁺`.
+    Zoh,
+}
+
+/// One run: everything but the FMUs.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// Shown in error messages and in the instance names.
+    pub name: String,
+    pub road: Arc<RoadSource>,
+    pub duration: f64,
+    pub step: f64,
+    pub force_hold: ForceHold,
+    pub plant: PlantParams,
+    pub damper: Vec<Assignment>,
+    pub drive: Drive,
+    pub noise: Option<NoiseSpec>,
+}
+
 const CONTROLLER_INPUTS: [&str; 5] = [
     "seat_displacement",
     "seat_velocity",
@@ -83,7 +71,12 @@ const CONTROLLER_INPUTS: [&str; 5] = [
     "stroke",
     "stroke_velocity",
 ];
-const CONTROLLER_OUTPUTS: [&str; 3] = ["current", "force_demand", "disturbance_estimate"];
+const CONTROLLER_OUTPUTS: [&str; 4] = [
+    "current",
+    "force_demand",
+    "disturbance_estimate",
+    "force_command",
+];
 
 /// Value references of the damper's and the controller's ports.
 struct Ports {
@@ -96,7 +89,7 @@ struct Ports {
 struct ControllerPorts {
     inputs: Vec<u32>,
     cab_acceleration: bool,
-    outputs: [u32; 3],
+    outputs: [u32; 4],
 }
 
 fn ports(damper: &Fmu, controller: Option<&Fmu>) -> Result<Ports> {
@@ -112,14 +105,14 @@ fn ports(damper: &Fmu, controller: Option<&Fmu>) -> Result<Ports> {
             if cab_acceleration {
                 inputs.push(input(c, "cab_acceleration")?);
             }
+            let outputs = CONTROLLER_OUTPUTS
+                .iter()
+                .map(|n| output(c, n))
+                .collect::<Result<Vec<u32>>>()?;
             Ok(ControllerPorts {
                 inputs,
                 cab_acceleration,
-                outputs: [
-                    output(c, CONTROLLER_OUTPUTS[0])?,
-                    output(c, CONTROLLER_OUTPUTS[1])?,
-                    output(c, CONTROLLER_OUTPUTS[2])?,
-                ],
+                outputs: [outputs[0], outputs[1], outputs[2], outputs[3]],
             })
         })
         .transpose()?;
@@ -131,12 +124,10 @@ fn ports(damper: &Fmu, controller: Option<&Fmu>) -> Result<Ports> {
     })
 }
 
-/// The master: both FMUs (the controller optional), the plant and the communication step.
+/// The master: both FMUs (the controller optional).
 pub struct Master {
     damper: Fmu,
     controller: Option<Fmu>,
-    plant: PlantMap,
-    step: f64,
     ports: Ports,
 }
 
@@ -148,14 +139,53 @@ fn failed(what: &str, k: usize, h: f64, e: impl std::fmt::Display) -> anyhow::Er
     )
 }
 
+/// The values of one row, by what they record.
+struct Sample {
+    t: f64,
+    z0: f64,
+    zb: f64,
+    zs: f64,
+    zc: f64,
+    ab: f64,
+    a_s: f64,
+    a_c: f64,
+    x: f64,
+    v: f64,
+    current: f64,
+    force: f64,
+    demand: f64,
+    disturbance: f64,
+    command: f64,
+}
+
+impl Sample {
+    fn get(&self, f: Field) -> f64 {
+        match f {
+            Field::Time => self.t,
+            Field::Z0 => self.z0,
+            Field::Zb => self.zb,
+            Field::Zs => self.zs,
+            Field::Zc => self.zc,
+            Field::DriverAcceleration => self.ab,
+            Field::SeatAcceleration => self.a_s,
+            Field::CabAcceleration => self.a_c,
+            Field::Stroke => self.x,
+            Field::StrokeVelocity => self.v,
+            Field::Current => self.current,
+            Field::Force => self.force,
+            Field::ForceDemand => self.demand,
+            Field::Disturbance => self.disturbance,
+            Field::ForceCommand => self.command,
+        }
+    }
+}
+
 impl Master {
-    pub fn new(damper: Fmu, controller: Option<Fmu>, seat: SeatParams, step: f64) -> Result<Self> {
+    pub fn new(damper: Fmu, controller: Option<Fmu>) -> Result<Self> {
         let ports = ports(&damper, controller.as_ref())?;
         Ok(Self {
-            plant: PlantMap::new(&seat, step)?,
             damper,
             controller,
-            step,
             ports,
         })
     }
@@ -168,20 +198,14 @@ impl Master {
         self.controller.as_ref()
     }
 
-    pub fn step(&self) -> f64 {
-        self.step
-    }
-
-    /// Run from rest over `[0, duration]` on `road` with the damper `damper_settings` and the
-    /// current from `drive`; fresh FMU instances, freed at the end.
-    pub fn simulate(
-        &self,
-        road: &Road,
-        duration: f64,
-        damper_settings: &[Assignment],
-        drive: &Drive,
-    ) -> Result<Table> {
-        let h = self.step;
+    /// Run from rest over `[0, duration]`; fresh FMU instances (named after the run), freed at
+    /// the end.
+    pub fn simulate(&self, run: &Run) -> Result<Table> {
+        let h = run.step;
+        let duration = run.duration;
+        if !(h.is_finite() && h > 0.0) {
+            bail!("the step must be > 0 s, got {h}");
+        }
         if !(duration.is_finite() && duration > 0.0) {
             bail!("duration must be > 0, got {duration}");
         }
@@ -190,17 +214,26 @@ impl Master {
             bail!("duration {duration} s is not a whole number of steps of {h} s");
         }
         let z0: Vec<f64> = (0..=n)
-            .map(|k| road.at(k as f64 * h))
+            .map(|k| run.road.at(k as f64 * h))
             .collect::<Result<_>>()
             .context("the road is shorter than the run")?;
+        let noise = match (&run.noise, &run.drive) {
+            (Some(spec), Drive::Controller(_)) => Some(SensorNoise::draw(spec, n)),
+            (Some(_), Drive::Current(_)) => {
+                bail!("sensor noise is on but the run has no controller to feed")
+            }
+            (None, _) => None,
+        };
         let stop = n as f64 * h;
         let p = &self.ports;
-        let (current0, controller_settings) = match drive {
+        let (current0, controller_settings) = match &run.drive {
             Drive::Current(i) if i.is_finite() && *i >= 0.0 => (*i, None),
             Drive::Current(i) => bail!("the constant current must be finite and >= 0 A, got {i}"),
             Drive::Controller(s) => (0.0, Some(s)),
         };
-        let mut damper = self.damper.instantiate("damper", damper_settings)?;
+        let mut damper = self
+            .damper
+            .instantiate(&format!("damper:{}", run.name), &run.damper)?;
         let start = |inst: &mut Instance<CS>, what: &str| -> Result<()> {
             inst.setup_experiment(None, 0.0, Some(stop))
                 .and_then(|_| Common::enter_initialization_mode(inst))
@@ -217,7 +250,7 @@ impl Master {
         init(&mut damper).map_err(|e| failed("damper: initialisation", 0, h, e))?;
         let mut controller = match (controller_settings, &self.controller, &p.controller) {
             (Some(s), Some(fmu), Some(_)) => {
-                let mut c = fmu.instantiate("controller", s)?;
+                let mut c = fmu.instantiate(&format!("controller:{}", run.name), s)?;
                 start(&mut c, "controller")?;
                 Common::exit_initialization_mode(&mut c)
                     .map_err(|e| failed("controller: initialisation", 0, h, e))?;
@@ -227,19 +260,25 @@ impl Master {
             (None, _, _) => None,
         };
 
-        let pm = &self.plant;
-        let [b_cab_z0, b_cab_z0dot, b_cab_f] = pm.b_cab;
-        let mut rows = Vec::with_capacity(n);
-        let mut u = [0.0; N_IN];
-        let mut r = [0.0; N_OUT];
-        let (mut zb, mut zs, mut zc, mut vs, mut x, mut v) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let (mut ab, mut a_s, mut a_c) = (0.0, 0.0, 0.0);
+        let layout = the_layout()?;
+        let mut plant = Plant::new(run.plant).map_err(|e| anyhow!("plant: {e}"))?;
+        plant.set_state(PlantState::REST);
+        let (_, b) = seat_cab::continuous_matrices(&run.plant);
+        let (b_seat_f, b_cab_z0, b_cab_z0dot, b_cab_f) =
+            (b[(4, 2)], b[(5, 0)], b[(5, 1)], b[(5, 2)]);
+        let mut table = Table::with_capacity(h, n)?;
         let mut force = [0.0];
-        let mut y = [current0, f64::NAN, f64::NAN];
-        let mut measured = [0.0; 6];
+        let nan = f64::NAN;
+        let mut y = [current0, nan, nan, nan];
         for k in 0..n {
             let t = k as f64 * h;
             let (z0_k, z0_next) = (z0[k], z0[k + 1]);
+            let st = plant.state().x;
+            let (zb, zs, zc, vs) = (st[0], st[1], st[2], st[4]);
+            let (x, v) = (plant.stroke(), plant.stroke_velocity());
+            // Eq. (1) at t_k with the state and no force: the force terms are added below.
+            let [ab, a_s0, a_c0] = plant.state_accelerations();
+            let a_c_road = a_c0 + b_cab_z0 * z0_k + b_cab_z0dot * (z0_next - z0_k) / h;
             let d = &mut damper;
             let fail = |what: &str, e| failed(what, k, h, e);
             d.set_real(&p.damper_motion, &[x, v])
@@ -247,9 +286,17 @@ impl Master {
                 .map_err(|e| fail("damper: fmi2SetReal/GetReal", e))?;
             let f_minus = force[0];
             if let (Some(c), Some(cp)) = (controller.as_mut(), &p.controller) {
-                measured[..5].copy_from_slice(&[zs, vs, a_s + pm.b_seat_f * f_minus, x, v]);
-                measured[5] =
-                    a_c + b_cab_z0 * z0_k + b_cab_z0dot * (z0_next - z0_k) / h + b_cab_f * f_minus;
+                let (na, nc, nx) = noise.as_ref().map_or((0.0, 0.0, 0.0), |s| {
+                    (s.seat_acceleration[k], s.cab_acceleration[k], s.stroke[k])
+                });
+                let measured = [
+                    zs,
+                    vs,
+                    a_s0 + b_seat_f * f_minus + na,
+                    x + nx,
+                    v,
+                    a_c_road + b_cab_f * f_minus + nc,
+                ];
                 let m = if cp.cab_acceleration { 6 } else { 5 };
                 c.set_real(&cp.inputs, &measured[..m])
                     .and_then(|_| c.get_real(&cp.outputs, &mut y))
@@ -266,29 +313,32 @@ impl Master {
                 .and_then(|_| d.get_real(&p.damper_force, &mut force))
                 .map_err(|e| fail("damper: fmi2DoStep", e))?;
             let f_end = force[0];
-            // Eq. (1): seat and cab floor accelerations at t_k with F_k⁺.
-            rows.push([
+            let sample = Sample {
                 t,
-                z0_k,
+                z0: z0_k,
                 zb,
                 zs,
                 zc,
                 ab,
-                a_s + pm.b_seat_f * f_plus,
-                a_c + b_cab_z0 * z0_k + b_cab_z0dot * (z0_next - z0_k) / h + b_cab_f * f_plus,
+                a_s: a_s0 + b_seat_f * f_plus,
+                a_c: a_c_road + b_cab_f * f_plus,
                 x,
                 v,
-                i_cmd,
-                f_plus,
-                y[1],
-                y[2],
-            ]);
-            u[N_STATES] = z0_k;
-            u[N_STATES + 1] = z0_next;
-            u[N_STATES + 2] = 0.5 * (f_plus + f_end);
-            pm.apply(&u, &mut r);
-            u[..N_STATES].copy_from_slice(&r[..N_STATES]);
-            [zb, zs, zc, _, vs, _, x, v, ab, a_s, a_c] = r;
+                current: i_cmd,
+                force: f_plus,
+                demand: y[1],
+                disturbance: y[2],
+                command: y[3],
+            };
+            table
+                .data
+                .extend(layout.fields.iter().map(|&f| sample.get(f)));
+            let held = match run.force_hold {
+                ForceHold::Trapezoid => 0.5 * (f_plus + f_end),
+                ForceHold::Zoh => f_plus,
+            };
+            plant.step(held, z0_k, z0_next, h);
+            let (x, v) = (plant.stroke(), plant.stroke_velocity());
             if !(x + v).is_finite() {
                 bail!(
                     "the plant diverged at communication step {} (t = {} s): stroke {x} m, \
@@ -307,6 +357,6 @@ impl Master {
                     .map_err(|e| failed(&format!("{what}: fmi2Terminate"), n, h, e))?;
             }
         }
-        Ok(Table { rows, step: h })
+        Ok(table)
     }
 }

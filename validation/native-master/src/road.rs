@@ -1,18 +1,46 @@
-//! Road displacement series written by `python -m mrseat.roads` (the one road implementation):
-//! a CSV file with the header `time,z0` (s, m), evaluated linearly between samples exactly as
-//! `numpy.interp` does (the fmpy master's `Road.at`).
+//! The road of a run: the seeded ISO 8608 road of `seat_cab` (the harmonic synthesis of
+//! `validation/src/mrseat/roads.py`, the same numbers for the same seed, with its bump), or a
+//! series from a file (`time,z0` CSV, e.g. `python -m mrseat.roads` with another method),
+//! evaluated linearly between samples exactly as `numpy.interp` does.
 
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 
+/// Where the road comes from.
+#[derive(Debug, Clone)]
+pub enum RoadSource {
+    Generated(seat_cab::Road),
+    Samples(Samples),
+}
+
+impl RoadSource {
+    /// `z_0(t)` \[m\]; `t` must lie in the road's span.
+    pub fn at(&self, t: f64) -> Result<f64> {
+        match self {
+            RoadSource::Generated(r) => r.at(t).ok_or_else(|| {
+                anyhow!("time {t} s leaves the road's span [0, {}] s", r.duration())
+            }),
+            RoadSource::Samples(s) => s.at(t),
+        }
+    }
+
+    /// The road of `spec`.
+    pub fn generate(spec: &seat_cab::RoadSpec) -> Result<Self> {
+        Ok(RoadSource::Generated(
+            seat_cab::Road::generate(spec).map_err(|e| anyhow!("road: {e}"))?,
+        ))
+    }
+}
+
+/// A sampled road.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Road {
+pub struct Samples {
     t: Vec<f64>,
     z0: Vec<f64>,
 }
 
-impl Road {
+impl Samples {
     /// `t` strictly increasing, both finite, at least 2 samples.
     pub fn new(t: Vec<f64>, z0: Vec<f64>) -> Result<Self> {
         if t.len() < 2 || t.len() != z0.len() {

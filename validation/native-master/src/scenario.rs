@@ -1,34 +1,26 @@
-//! Scenarios (road, duration, settings) run in parallel on rayon, fresh FMU instances per run.
-
-use std::sync::Arc;
+//! Runs with the seconds their metrics drop, evaluated in parallel on rayon (fresh FMU instances
+//! per run).
 
 use anyhow::{Context, Result};
 use rayon::prelude::*;
 
-use crate::cosim::{Drive, Master};
-use crate::fmu::Assignment;
+use crate::cosim::{Master, Run};
 use crate::metrics::{Metrics, metrics};
-use crate::road::Road;
 
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// Shown in error messages (e.g. the road file).
-    pub name: String,
-    pub road: Arc<Road>,
-    pub duration: f64,
+    pub run: Run,
     /// Seconds dropped before the metrics (start-up transient).
     pub drop_first: f64,
-    pub damper: Vec<Assignment>,
-    pub drive: Drive,
 }
 
 impl Master {
     /// The metrics of one scenario.
     pub fn evaluate(&self, s: &Scenario) -> Result<Metrics> {
         let table = self
-            .simulate(&s.road, s.duration, &s.damper, &s.drive)
-            .with_context(|| format!("scenario {}", s.name))?;
-        metrics(&table, s.drop_first).with_context(|| format!("scenario {}", s.name))
+            .simulate(&s.run)
+            .with_context(|| format!("scenario {}", s.run.name))?;
+        metrics(&table, s.drop_first).with_context(|| format!("scenario {}", s.run.name))
     }
 
     /// The metrics of every scenario, in order; runs in parallel. The first error fails all.

@@ -225,11 +225,11 @@ def matrix_variants(cat: Catalogue, quick: bool) -> list[Variant]:
         controller = {name: value for name, _, value in combo}
         noise = any(name == SENSORS and k > 0 for name, k, _ in combo)
         tag = "_".join(str(value) for _, _, value in combo)
-        variants.append(Variant(tag, controller | _told(cat, noise), noise))
+        variants.append(Variant(tag, controller | told(cat, noise), noise))
     return variants
 
 
-def _told(cat: Catalogue, noise: bool) -> dict[str, float]:
+def told(cat: Catalogue, noise: bool) -> dict[str, float]:
     """With the master's sensor noise on: its variances for the controller's filters
     (`sensors.filter_variances`, the parameters this FMU has)."""
     if not noise:
@@ -247,7 +247,7 @@ def noise_variants(cat: Catalogue) -> list[Variant]:
     p = cat.parameters.get(SENSORS)
     if p is not None and p.type == "Enumeration":
         variants += [
-            Variant(f"noisy_{i.name}", {SENSORS: i.name} | _told(cat, True), True)
+            Variant(f"noisy_{i.name}", {SENSORS: i.name} | told(cat, True), True)
             for i in p.items[1:]
         ]
     return variants

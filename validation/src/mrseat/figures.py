@@ -32,6 +32,7 @@ COLOURS = {
     "add": "#17becf",
     "sh_add": "#e377c2",
     "lqr_clipped": "#000000",
+    "mpc": "#8b0000",
     "anfis": "#1f77b4",
     "csa_anfis": "#ff7f0e",
     "icsa_anfis": "#2ca02c",

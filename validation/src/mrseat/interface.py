@@ -3,7 +3,9 @@ use it without loading an FMU): the sampled road, the coupling settings, the fil
 the FMUs, and the columns of a run's table and its metrics (one list for `mrseat.cosim`,
 `mrseat.sweep` and `mrseat.report`)."""
 
+import json
 from dataclasses import dataclass
+from importlib import resources
 
 import numpy as np
 
@@ -13,23 +15,10 @@ DAMPER_FILE = "MRDamper.fmu"
 CONTROLLER_FILE = "SeatController.fmu"
 #: The controller's modelDescription.xml in a sweep's output (the catalogue the runs used).
 CONTROLLER_DESCRIPTION = "SeatController.modelDescription.xml"
-#: Columns of a run's table (SI units: s, m, m/s², m/s, A, N).
-COLUMNS = (
-    "time",
-    "z0",
-    "z_b",
-    "z_s",
-    "z_c",
-    "driver_acceleration",
-    "seat_acceleration",
-    "cab_acceleration",
-    "stroke",
-    "stroke_velocity",
-    "current",
-    "force",
-    "force_demand",
-    "disturbance_estimate",
-    "force_command",
+#: Columns of a run's table (SI units: s, m, m/s², m/s, A, N): `columns.json`, the one list the
+#: fmpy master, the native master (which reads it at build time) and the report share.
+COLUMNS = tuple(
+    json.loads(resources.files("mrseat").joinpath("columns.json").read_text("utf-8"))
 )
 #: Keys of a run's metrics, in the order of the sweep's CSV.
 METRICS = (

@@ -28,10 +28,23 @@ ACCEL_BIAS = 0.75e-3 * G * 20.0  # m/s², ADXL357 0 g offset drift × 20 °C
 STROKE_NOISE = 10e-6  # m standard deviation (assumed, see the module docstring)
 
 
+#: The key of the noise stream in its seed sequence: ``default_rng([seed, STREAM])``.
+STREAM = 2631
+
+
+def _normals(rng: np.random.Generator, n: int) -> np.ndarray:
+    """``n`` standard normals, each by Box–Muller from two uniforms of ``rng`` (the stream the
+    native master draws too: `validation/native-master/src/noise.rs`)."""
+    u = rng.random(2 * n)
+    return np.sqrt(-2.0 * np.log1p(-u[0::2])) * np.cos(2 * np.pi * u[1::2])
+
+
 @dataclass(frozen=True)
 class SensorNoise:
     """The noise of one run, drawn from ``seed``: per step, the seat and cab accelerometers'
-    noise plus bias (m/s²) and the stroke sensor's noise (m)."""
+    noise plus bias (m/s²) and the stroke sensor's noise (m). The stream: two uniforms for
+    the bias signs (below 0.5: negative), then the seat's, the cab's and the stroke's normals
+    (`_normals`)."""
 
     seat_acceleration: np.ndarray
     cab_acceleration: np.ndarray
@@ -39,13 +52,24 @@ class SensorNoise:
 
     @classmethod
     def draw(cls, seed: int, steps: int, step: float) -> SensorNoise:
-        rng = np.random.default_rng([seed, 2631])  # 2631: this stream's own key
-        sigma_a = ACCEL_NOISE_DENSITY * math.sqrt(0.5 / step)
-        signs = rng.choice((-1.0, 1.0), size=2)
-        seat = ACCEL_BIAS * signs[0] + sigma_a * rng.standard_normal(steps)
-        cab = ACCEL_BIAS * signs[1] + sigma_a * rng.standard_normal(steps)
-        stroke = STROKE_NOISE * rng.standard_normal(steps)
+        levels = noise_levels(step)
+        rng = np.random.default_rng([seed, STREAM])
+        signs = np.where(rng.random(2) < 0.5, -1.0, 1.0)
+        sigma_a, bias = levels["acceleration_sigma"], levels["acceleration_bias"]
+        seat = bias * signs[0] + sigma_a * _normals(rng, steps)
+        cab = bias * signs[1] + sigma_a * _normals(rng, steps)
+        stroke = levels["stroke_sigma"] * _normals(rng, steps)
         return cls(seat, cab, stroke)
+
+
+def noise_levels(step: float) -> dict[str, float]:
+    """The levels at the communication step ``step``: the accelerometers' noise standard
+    deviation per step and bias (m/s²), the stroke sensor's standard deviation (m)."""
+    return {
+        "acceleration_sigma": ACCEL_NOISE_DENSITY * math.sqrt(0.5 / step),
+        "acceleration_bias": ACCEL_BIAS,
+        "stroke_sigma": STROKE_NOISE,
+    }
 
 
 def filter_variances(step: float) -> dict[str, float]:

@@ -1,23 +1,25 @@
 """Run a list of scenarios through dask and collect their metrics (docs/equations.md).
 
-Each scenario runs as one dask task (`run_scenario`), isolated: whatever goes wrong in it —
-an FMU that fails to load, an FMI call that returns an error mid-run, a worker that dies —
-becomes a failure record naming the scenario (and the communication step and time where
-the co-simulation stopped); the other runs complete. A scenario that needs
-`SeatController.fmu` while the directory has none is recorded as skipped.
+The scenarios go in chunks (`CHUNK` each), a chunk is one dask task run by the native master
+(`mrseat.native`: ``native-master --spec`` on the packed FMUs), whose tables the task turns into
+metrics (`cosim.run_metrics`). Each run is isolated: an FMI call that returns an error mid-run
+becomes a failure record naming the scenario and where it stopped, the other runs complete; a
+chunk the master refuses or a worker that dies fails the runs of that chunk. A scenario that
+needs `SeatController.fmu` while the directory has none is recorded as skipped. What the FMUs
+logged with status warning or error is kept per run (`warnings.json`).
 
-By default the runs go to a `distributed.LocalCluster` with one single-threaded worker
-process per core (the loop is Python, so processes, not threads, run in parallel);
-``--scheduler ADDRESS`` connects to a running cluster instead. No shared file system is
-assumed: the client reads the FMU files and sends their bytes to every worker (`cluster.ShippedFile`),
-which writes them once into its own temporary directory. Every worker must have `mrseat`
-installed at the client's version (`cluster.check_workers`), else the sweep stops before any run.
+By default the chunks go to a `distributed.LocalCluster` with one single-threaded worker
+process per core; ``--scheduler ADDRESS`` connects to a running cluster instead. No shared file
+system is assumed: the client reads the FMU files and the native master's binary and sends their
+bytes to every worker (`cluster.ShippedFile`), which writes them once into its own temporary
+directory. Every worker must have `mrseat` installed at the client's version
+(`cluster.check_workers`), else the sweep stops before any run.
 
 Outputs in ``--out``: ``metrics.csv`` (a row per scenario: status, scenario fields,
 metrics, error), ``summary.json`` (counts, the failed and skipped runs, the best passive
 current), ``passive.csv`` (rms driver acceleration per constant current over the seeds),
 ``best_passive.csv``, ``strategies.csv`` (per speed, road and control: mean over seeds),
-``scenarios.json`` (the scenario list, loadable with ``--scenario-file``),
+``scenarios.json`` (the scenario list, loadable with ``--scenario-file``), ``warnings.json``,
 ``SeatController.modelDescription.xml`` (the catalogue of the controller that ran) and, for the
 scenarios matched by ``--series GLOB``, ``series/<name>.csv``.
 
@@ -35,6 +37,7 @@ import fnmatch
 import json
 import math
 import os
+import re
 import sys
 import time
 import zipfile
@@ -44,7 +47,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import catalogue, cluster, cosim, fmu_slaves, interface
+from mrseat import catalogue, cluster, cosim, fmu_slaves, interface, native, progress
 from mrseat.scenarios import (
     Control,
     Road,
@@ -60,6 +63,10 @@ from mrseat.scenarios import (
 from mrseat.sensors import SensorNoise
 
 STATUSES = ("ok", "failed", "skipped")
+#: Scenarios per dask task (one native-master call).
+CHUNK = 8
+#: Where a run stopped, in the native master's message.
+_STOPPED = re.compile(r"communication step (\d+) \(t = ([-+.\deE]+) s\)")
 SCENARIO_COLUMNS = (
     "speed",
     "road_class",
@@ -85,6 +92,7 @@ class RunRecord:
     failed_step: int | None = None
     failed_time: float | None = None
     series: dict[str, np.ndarray] | None = None
+    warnings: list[str] | None = None
 
     @property
     def name(self) -> str:
@@ -141,47 +149,81 @@ def simulate_scenario(
     )
 
 
-def run_scenario(
-    scenario: Scenario,
+def run_chunk(
+    scenarios: Sequence[Scenario],
     damper_fmu: str | Path | cluster.ShippedFile,
     controller_fmu: str | Path | cluster.ShippedFile | None,
-    keep_series: bool = False,
-) -> RunRecord:
-    """Run one scenario and evaluate it; never raises: an error becomes a ``failed``
-    record, a strategy scenario without a controller FMU a ``skipped`` one. The FMUs are
-    paths or `cluster.ShippedFile`s (a worker's copy)."""
-    where = f"scenario {scenario.name!r}"
+    binary: str | Path | cluster.ShippedFile | None = None,
+    keep_series: Sequence[str] = (),
+) -> list[RunRecord]:
+    """Run the scenarios with the native master and evaluate them; never raises: an error
+    becomes ``failed`` records, a strategy scenario without a controller FMU a ``skipped``
+    one. The FMUs and the binary are paths or `cluster.ShippedFile`s (a worker's copy);
+    ``keep_series``: names of the scenarios whose tables are kept."""
     if isinstance(damper_fmu, cluster.ShippedFile):
         damper_fmu = damper_fmu.local_path()
     if isinstance(controller_fmu, cluster.ShippedFile):
         controller_fmu = controller_fmu.local_path()
-    if scenario.uses_controller and (
-        controller_fmu is None or not Path(controller_fmu).is_file()
-    ):
-        return RunRecord(
-            scenario,
-            "skipped",
-            error=f"{where}: strategy {scenario.strategy} needs "
-            f"{interface.CONTROLLER_FILE}, which is not in the FMU directory",
-        )
+    if isinstance(binary, cluster.ShippedFile):
+        binary = binary.local_path(executable=True)
+    has_controller = controller_fmu is not None and Path(controller_fmu).is_file()
+    records: dict[str, RunRecord] = {}
+    for s in scenarios:
+        if s.uses_controller and not has_controller:
+            records[s.name] = RunRecord(
+                s,
+                "skipped",
+                error=f"scenario {s.name!r}: strategy {s.strategy} needs "
+                f"{interface.CONTROLLER_FILE}, which is not in the FMU directory",
+            )
+    to_run = [s for s in scenarios if s.name not in records]
     try:
-        result = simulate_scenario(scenario, damper_fmu, controller_fmu)
-        metrics = result.evaluate(scenario.drop_first)
-    except Exception as e:  # noqa: BLE001 - isolation: any error of a run is its record
-        return RunRecord(
-            scenario,
-            "failed",
-            error=f"{where}: {type(e).__name__}: {e}",
-            failed_step=getattr(e, "step", None),
-            failed_time=getattr(e, "time", None),
+        cat = catalogue.read_catalogue(controller_fmu) if has_controller else None
+        runs = native.run_chunk(
+            to_run,
+            Path(damper_fmu),
+            Path(controller_fmu) if has_controller else None,
+            None if binary is None else Path(binary),
+            controller_values=lambda s: cat.start_values(s.strategy, s.controller),
         )
-    return RunRecord(
-        scenario,
-        "ok",
-        metrics=metrics,
-        wall_s=result.timing.wall_s,
-        series=result.table if keep_series else None,
-    )
+    except Exception as e:  # noqa: BLE001 - isolation: the chunk's runs fail with the reason
+        for s in to_run:
+            records[s.name] = RunRecord(
+                s, "failed", error=f"scenario {s.name!r}: {type(e).__name__}: {e}"
+            )
+        return [records[s.name] for s in scenarios]
+    for r in runs:
+        s = r.scenario
+        if r.status != "ok":
+            where = _STOPPED.search(r.error or "")
+            records[s.name] = RunRecord(
+                s,
+                "failed",
+                error=f"scenario {s.name!r}: {r.error}",
+                wall_s=r.wall_s,
+                failed_step=int(where[1]) if where else None,
+                failed_time=float(where[2]) if where else None,
+                warnings=r.warnings,
+            )
+            continue
+        try:
+            metrics = cosim.run_metrics(
+                r.table, s.step, s.drop_first, s.uses_controller
+            )
+        except Exception as e:  # noqa: BLE001 - isolation, as above
+            records[s.name] = RunRecord(
+                s, "failed", error=f"scenario {s.name!r}: {type(e).__name__}: {e}"
+            )
+            continue
+        records[s.name] = RunRecord(
+            s,
+            "ok",
+            metrics=metrics,
+            wall_s=r.wall_s,
+            series=r.table if s.name in keep_series else None,
+            warnings=r.warnings,
+        )
+    return [records[s.name] for s in scenarios]
 
 
 @dataclass
@@ -222,11 +264,12 @@ def run_sweep(
     scheduler: str | None = None,
     workers: int | None = None,
     series: Sequence[str] = (),
-    progress: Callable[[str], None] = print,
+    binary: str | Path | None = None,
 ) -> SweepResult:
-    """Run ``scenarios`` with the FMUs in ``dist`` through dask, a line of ``progress``
-    per finished run; write the outputs to ``out`` (when given). ``series`` are glob
-    patterns of scenario names whose time series are kept."""
+    """Run ``scenarios`` with the FMUs in ``dist`` through dask in chunks of `CHUNK`, with a
+    progress bar (one line at the end when the output is not a terminal); write the outputs
+    to ``out`` (when given). ``series`` are glob patterns of scenario names whose time series
+    are kept; ``binary``: the native master (default `native.binary_path`)."""
     from distributed import as_completed
 
     check_unique(scenarios)
@@ -234,40 +277,53 @@ def run_sweep(
     damper_path, controller_path = fmu_slaves.find_fmus(dist)
     damper = cluster.ShippedFile.read(damper_path)
     controller = cluster.ShippedFile.read(controller_path) if controller_path else None
+    program = cluster.ShippedFile.read(
+        native.binary_path() if binary is None else Path(binary)
+    )
     check_scenarios(
         scenarios,
         catalogue.read_catalogue(damper_path),
         catalogue.read_catalogue(controller_path) if controller_path else None,
     )
+    keep = [
+        s.name for s in scenarios if any(fnmatch.fnmatchcase(s.name, p) for p in series)
+    ]
+    chunks = [scenarios[i : i + CHUNK] for i in range(0, len(scenarios), CHUNK)]
     start = time.perf_counter()
     client, local = cluster.client(scheduler, workers)
     records: dict[str, RunRecord] = {}
     try:
         cluster.check_workers(client)
-        damper_f = client.scatter(damper, broadcast=True, hash=False)
-        controller_f = (
-            client.scatter(controller, broadcast=True, hash=False)
-            if controller
-            else None
+        damper_f, controller_f, program_f = (
+            None if f is None else client.scatter(f, broadcast=True, hash=False)
+            for f in (damper, controller, program)
         )
-        futures = {}
-        for s in scenarios:
-            keep = any(fnmatch.fnmatchcase(s.name, p) for p in series)
-            future = client.submit(
-                run_scenario, s, damper_f, controller_f, keep, pure=False
-            )
-            futures[future] = s
-        for done, future in enumerate(as_completed(futures), 1):
-            s = futures[future]
-            try:
-                record = future.result()
-            except Exception as e:  # noqa: BLE001 - a worker died or the task was lost
-                record = RunRecord(
-                    s, "failed", error=f"scenario {s.name!r}: {type(e).__name__}: {e}"
-                )
-            records[s.name] = record
-            progress(f"[{done}/{len(futures)}] {_line(record)}")
-            future.release()
+        futures = {
+            client.submit(
+                run_chunk, c, damper_f, controller_f, program_f, keep, pure=False
+            ): c
+            for c in chunks
+        }
+        with progress.Bar("sweep", len(scenarios), "runs") as bar:
+            for future in as_completed(futures):
+                chunk = futures[future]
+                try:
+                    done = future.result()
+                except Exception as e:  # noqa: BLE001 - a worker died or the task was lost
+                    done = [
+                        RunRecord(
+                            s,
+                            "failed",
+                            error=f"scenario {s.name!r}: {type(e).__name__}: {e}",
+                        )
+                        for s in chunk
+                    ]
+                for record in done:
+                    records[record.name] = record
+                    if record.status != "ok":
+                        bar.write(_line(record))
+                bar.update(len(done))
+                future.release()
     finally:
         client.close()
         if local is not None:
@@ -339,6 +395,10 @@ def write_outputs(result: SweepResult, out: str | Path) -> Path:
     for r in result.records:
         if r.series is not None:
             cosim.write_table(r.series, out / "series" / f"{r.name}.csv")
+    warned = {r.name: r.warnings for r in result.records if r.warnings}
+    (out / "warnings.json").write_text(
+        json.dumps(warned, indent=1) + "\n", encoding="utf-8"
+    )
     summary = {
         "runs": len(result.records),
         "counts": {status: len(result.by_status(status)) for status in STATUSES},

@@ -17,6 +17,8 @@ use mr_damper::DamperParams;
 #[derive(Clone, Copy, Debug)]
 pub enum Kind {
     Real,
+    /// An FMI Integer with the row's `min`/`max` (integral values).
+    Integer,
     Boolean,
     Enumeration {
         type_name: &'static str,
@@ -134,6 +136,25 @@ impl Param {
                 }
                 Ok(())
             }
+            Kind::Integer => {
+                if value.fract() != 0.0 || !value.is_finite() {
+                    return Err(ParamError::OutOfRange {
+                        field,
+                        value,
+                        requirement: "an integer",
+                    });
+                }
+                let outside =
+                    self.min.is_some_and(|lo| value < lo) || self.max.is_some_and(|hi| value > hi);
+                if outside {
+                    return Err(ParamError::OutOfRange {
+                        field,
+                        value,
+                        requirement: requirement(self.min, self.max),
+                    });
+                }
+                Ok(())
+            }
             Kind::Boolean => Ok(()),
             Kind::Enumeration { items, .. } => {
                 if items.iter().any(|i| f64::from(i.code) == value) {
@@ -162,7 +183,7 @@ fn show(p: &Param, v: f64) -> String {
             .find(|i| f64::from(i.code) == v)
             .map_or(format!("{v}"), |i| i.name.to_owned()),
         Kind::Boolean => (v != 0.0).to_string(),
-        Kind::Real => format!("{} = {v}", p.name),
+        Kind::Real | Kind::Integer => format!("{} = {v}", p.name),
     }
 }
 

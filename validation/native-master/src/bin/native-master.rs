@@ -1,27 +1,49 @@
-//! `native-master`: one co-simulation run of the packed FMUs on a road file; writes the run's
-//! table (CSV, the fmpy master's columns) and prints its metrics, wall and CPU time as JSON.
+//! `native-master`: co-simulation runs of the packed FMUs.
+//!
+//! * `--spec CHUNK.json [--threads N]`: every run of a chunk (`native_master::spec`), each
+//!   outcome printed as a JSON line as it ends (name, status, error, wall and CPU time, steps,
+//!   what the FMUs warned about, the table's `.npy`); exits 3 when a run failed.
+//! * otherwise one run on a road file (`time,z0` CSV) or a generated road, its table written as
+//!   CSV (`--out`) and its metrics, wall and CPU time printed as JSON.
 
+use std::io::Write;
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Parser;
-use native_master::{Drive, Fmu, Master, Road, SeatParams, metrics};
+use native_master::spec::{ChunkSpec, thread_cpu_seconds};
+use native_master::{
+    Drive, Fmu, ForceHold, Master, PlantParams, RoadSource, Run, Samples, metrics, warnings,
+};
 
 #[derive(Parser)]
 struct Cli {
+    /// Run the chunk of this JSON file instead of one run.
+    #[arg(long)]
+    spec: Option<PathBuf>,
+    /// Threads for the runs of a chunk (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
     #[arg(long, default_value = "dist/MRDamper.fmu")]
     damper: PathBuf,
     /// Controller FMU; without it the damper runs at `--current`.
     #[arg(long)]
     controller: Option<PathBuf>,
-    /// Road file (`time,z0` CSV from `python -m mrseat.roads`).
+    /// Road file (`time,z0` CSV from `python -m mrseat.roads`); without it a generated road.
     #[arg(long)]
-    road: PathBuf,
+    road: Option<PathBuf>,
+    /// Generated road: ISO 8608 class (1 = A … 8 = H), speed (m/s) and seed.
+    #[arg(long, default_value_t = 4)]
+    class: i32,
+    #[arg(long, default_value_t = 1.0)]
+    speed: f64,
+    #[arg(long, default_value_t = 0)]
+    seed: i32,
     /// Simulated time (s).
     #[arg(long)]
-    duration: f64,
+    duration: Option<f64>,
     /// Communication step (s).
     #[arg(long, default_value_t = 1e-3)]
     step: f64,
@@ -37,7 +59,7 @@ struct Cli {
     /// Constant current (A) when there is no controller.
     #[arg(long, default_value_t = 0.0)]
     current: f64,
-    /// Write the run's table here.
+    /// Write the run's table here (CSV).
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -48,20 +70,40 @@ fn split(setting: &str) -> Result<(&str, &str)> {
         .with_context(|| format!("{setting:?} is not name=value"))
 }
 
-/// CPU time of this thread (s): the run's cost on a machine shared with other jobs.
-fn thread_cpu_seconds() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: `ts` is a valid, writable timespec.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
-    ts.tv_sec as f64 + 1e-9 * ts.tv_nsec as f64
+fn chunk(path: &PathBuf, threads: Option<usize>) -> Result<bool> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let spec: ChunkSpec = serde_json::from_str(&text)
+        .with_context(|| format!("{}: not a chunk spec", path.display()))?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = threads {
+        pool = pool.num_threads(n);
+    }
+    let pool = pool.build()?;
+    let stdout = Mutex::new(std::io::stdout());
+    let outcomes = pool.install(|| {
+        native_master::spec::run_chunk(&spec, &|o| {
+            let line = serde_json::to_string(o).expect("an outcome serializes");
+            let mut out = stdout.lock().unwrap_or_else(|e| e.into_inner());
+            let _ = writeln!(out, "{line}");
+            let _ = out.flush();
+        })
+    })?;
+    Ok(outcomes.iter().all(|o| o.status == "ok"))
 }
 
 fn main() -> Result<()> {
     let cli = Cli::parse();
+    warnings::collect();
+    if let Some(spec) = &cli.spec {
+        if !chunk(spec, cli.threads)? {
+            std::process::exit(3);
+        }
+        return Ok(());
+    }
+    let Some(duration) = cli.duration else {
+        bail!("--duration is needed for a single run (or give --spec)");
+    };
     let damper = Fmu::load(&cli.damper)?;
     let damper_settings = cli
         .damper_set
@@ -79,17 +121,38 @@ fn main() -> Result<()> {
         None if !cli.set.is_empty() => bail!("--set needs --controller"),
         None => Drive::Current(cli.current),
     };
-    let road = Arc::new(Road::read(&cli.road)?);
-    let master = Master::new(damper, controller, SeatParams::PAPER, cli.step)?;
+    let road = match &cli.road {
+        Some(path) => RoadSource::Samples(Samples::read(path)?),
+        None => RoadSource::generate(&seat_cab::RoadSpec {
+            class: cli.class,
+            speed: cli.speed,
+            seed: cli.seed,
+            duration,
+            rate: 1.0 / cli.step,
+            bump: None,
+        })?,
+    };
+    let master = Master::new(damper, controller)?;
+    let run = Run {
+        name: "run".into(),
+        road: Arc::new(road),
+        duration,
+        step: cli.step,
+        force_hold: ForceHold::Trapezoid,
+        plant: PlantParams::PAPER,
+        damper: damper_settings,
+        drive,
+        noise: None,
+    };
     let (start, cpu_start) = (Instant::now(), thread_cpu_seconds());
-    let table = master.simulate(&road, cli.duration, &damper_settings, &drive)?;
+    let table = master.simulate(&run)?;
     let (wall, cpu) = (
         start.elapsed().as_secs_f64(),
         thread_cpu_seconds() - cpu_start,
     );
     let m = metrics(&table, cli.drop_first)?;
     if let Some(out) = &cli.out {
-        std::fs::write(out, table.to_csv())
+        std::fs::write(out, table.to_csv()?)
             .with_context(|| format!("writing {}", out.display()))?;
     }
     println!(
@@ -97,9 +160,10 @@ fn main() -> Result<()> {
         serde_json::json!({
             "wall_s": wall,
             "cpu_s": cpu,
-            "steps": table.rows.len(),
+            "steps": table.rows(),
             "rms_driver_acc": m.rms_driver_acc,
             "rms_stroke": m.rms_stroke,
+            "warnings": warnings::take("run"),
         })
     );
     Ok(())

@@ -88,9 +88,7 @@ impl Estimate<'_> {
             let k = pc / innovation_var;
             let residual = m.y - (m.c * s)[0] - m.d * force;
             s += k * residual;
-            // Joseph form: stays symmetric positive semi-definite.
-            let i_kc = M6::identity() - k * m.c;
-            p = i_kc * p * i_kc.transpose() + k * k.transpose() * m.r;
+            p -= k * pc.transpose();
         }
         self.store(&s, &p);
     }

@@ -75,6 +75,8 @@ pub struct MpcParams {
     pub r_velocity: f64,
     pub r_stroke: f64,
     pub inverse: MpcInverse,
+    /// The QP's iteration cap per solve: a solve that reaches it falls back to `sh_add`.
+    pub max_iterations: u32,
 }
 
 impl MpcParams {
@@ -90,6 +92,7 @@ impl MpcParams {
         r_velocity: 1e-8,
         r_stroke: 1e-10,
         inverse: MpcInverse::Exact,
+        max_iterations: 30,
     };
 }
 
@@ -199,6 +202,17 @@ pub(crate) const ROWS: &[Param] = &[
         |p| p.mpc.r_stroke,
         |p, v| p.mpc.r_stroke = v,
     ),
+    Param {
+        name: "mpc_max_iterations",
+        kind: Kind::Integer,
+        unit: "",
+        min: Some(1.0),
+        max: Some(1000.0),
+        paper: Paper::AsWritten,
+        description: "MPC: iteration cap of each QP solve; a solve that reaches it uses sh_add for that sample (counted in fallback_count)",
+        get: |p| f64::from(p.mpc.max_iterations),
+        set: |p, v| p.mpc.max_iterations = v as u32,
+    },
     Param {
         name: <MpcInverse as Choice>::SETTING,
         kind: Kind::Enumeration {
@@ -501,7 +515,7 @@ impl Mpc {
             .step_by(n + 1)
             .fold(0.0f64, |a, &d| a.max(d));
         let settings = Settings {
-            max_iterations: 30,
+            max_iterations: s.params.mpc.max_iterations as usize,
             tolerance: 1e-9 * scale * 100.0 + 1e-15,
         };
         for _ in 0..2 {

@@ -1,18 +1,27 @@
-//! `export tune`: named FMU parameters tuned by the generic ICSA (`anfis::crow`) through the
-//! native co-simulation master (`native-master`, the packed FMUs through the `fmi` importer).
-//! Objective: mean rms driver acceleration over the training roads (after `--drop-first`),
-//! judged on held-out roads; the result and its provenance go to one JSON file.
+//! `tune`: named FMU parameters tuned by the generic ICSA (`anfis::crow`) through the native
+//! co-simulation master (the packed FMUs through the `fmi` importer). Objective: mean rms driver
+//! acceleration over the training roads (after `--drop-first`), judged on held-out roads; the
+//! result and its provenance go to one JSON file. The tuned parameters are used as written
+//! (`preset = none`, set by the tuner).
+//!
+//! `cargo run --release -p native-master --bin tune -- --param k_d=20..3000 --set strategy=mpc
+//! --generate D:1 --generate D:2 --out tuned.json`
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
 use anfis::crow::{CrowConfig, Improvements, SearchError, Stall, crow_search};
 use anyhow::{Context, Result, anyhow, bail};
-use native_master::{Assignment, Drive, Fmu, Master, Road, Scenario, SeatParams};
+use clap::Parser;
+use native_master::{
+    Assignment, Drive, Fmu, ForceHold, Master, NoiseSpec, PlantParams, RoadSource, Run, Samples,
+    Scenario, progress::Progress,
+};
 use serde_json::json;
 
-#[derive(clap::Args)]
+#[derive(Parser)]
+#[command(about = "Tune controller parameters with ICSA through the native master")]
 pub struct TuneArgs {
     /// A parameter to tune, `name=lo..hi` in the parameter's unit (repeatable, Real parameters).
     #[arg(long = "param", required = true)]
@@ -26,16 +35,16 @@ pub struct TuneArgs {
     /// Held-out road file (repeatable).
     #[arg(long = "held-out-road")]
     held_out_roads: Vec<PathBuf>,
-    /// Generate roads through `python -m mrseat.roads`: `CLASS:SPEED` (e.g. `D:1`; repeatable),
-    /// one per training and held-out seed, into `<out>.roads/`.
+    /// Generated roads (`seat_cab`'s ISO 8608 road, as `mrseat.roads`): `CLASS:SPEED` (e.g.
+    /// `D:1`; repeatable), one per training and held-out seed.
     #[arg(long = "generate")]
     generate: Vec<String>,
     /// Seeds of the generated training roads.
-    #[arg(long, value_delimiter = ',', default_values_t = [0u64, 1, 2])]
-    train_seeds: Vec<u64>,
+    #[arg(long, value_delimiter = ',', default_values_t = [0i32, 1, 2])]
+    train_seeds: Vec<i32>,
     /// Seeds of the generated held-out roads.
-    #[arg(long, value_delimiter = ',', default_values_t = [100u64, 101])]
-    held_out_seeds: Vec<u64>,
+    #[arg(long, value_delimiter = ',', default_values_t = [100i32, 101])]
+    held_out_seeds: Vec<i32>,
     /// Simulated time per road (s).
     #[arg(long, default_value_t = 30.0)]
     duration: f64,
@@ -45,6 +54,11 @@ pub struct TuneArgs {
     /// Communication step (s).
     #[arg(long, default_value_t = 1e-3)]
     step: f64,
+    /// Sensor noise on every road, `SIGMA_A,BIAS,SIGMA_X`: the accelerometers' white noise per step
+    /// and bias (m/s2), the stroke sensor's white noise (m) (`mrseat.sensors.noise_levels`); the
+    /// noise seed of road k is k.
+    #[arg(long, value_parser = parse_noise)]
+    noise: Option<[f64; 3]>,
     /// Crows N.
     #[arg(long, default_value_t = 16)]
     population: usize,
@@ -64,6 +78,18 @@ pub struct TuneArgs {
 
 /// The controller parameter that selects a preset; tuning runs with `none`.
 const PRESET: &str = "preset";
+
+fn parse_noise(text: &str) -> Result<[f64; 3]> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| anyhow!("--noise {text:?} is not three numbers SIGMA_A,BIAS,SIGMA_X"))?;
+    match v[..] {
+        [a, b, x] if v.iter().all(|y| y.is_finite() && *y >= 0.0) => Ok([a, b, x]),
+        _ => bail!("--noise {text:?} is not three non-negative numbers SIGMA_A,BIAS,SIGMA_X"),
+    }
+}
 
 /// A tuned parameter and its box.
 struct Param {
@@ -118,59 +144,80 @@ fn check_version(fmu: &Fmu) -> Result<()> {
     Ok(())
 }
 
-/// Road files for `CLASS:SPEED` × seeds through the roads CLI (the one road implementation).
-fn generate_roads(
-    specs: &[String],
-    seeds: &[u64],
-    dir: &Path,
-    a: &TuneArgs,
-) -> Result<Vec<PathBuf>> {
-    let root = export::workspace_root();
-    let python = root.join(".venv/bin/python");
-    let mut files = Vec::new();
+/// A training or held-out road: its label (file or spec) and the road.
+struct NamedRoad {
+    label: String,
+    road: Arc<RoadSource>,
+}
+
+/// The roads of `CLASS:SPEED` × seeds (`seat_cab`'s generator), each `duration` long.
+fn generate_roads(specs: &[String], seeds: &[i32], a: &TuneArgs) -> Result<Vec<NamedRoad>> {
+    let mut roads = Vec::new();
     for spec in specs {
         let (class, speed) = spec
             .split_once(':')
             .ok_or_else(|| anyhow!("--generate {spec:?} is not CLASS:SPEED"))?;
-        for seed in seeds {
-            let file = dir.join(format!("{class}_{speed}ms_seed{seed}.csv"));
-            let status = std::process::Command::new(&python)
-                .args(["-m", "mrseat.roads"])
-                .arg(&file)
-                .args([
-                    "--class",
-                    class,
-                    "--speed",
-                    speed,
-                    "--seed",
-                    &seed.to_string(),
-                ])
-                .args(["--duration", &a.duration.to_string()])
-                .args(["--fs", &(1.0 / a.step).to_string()])
-                .current_dir(root.join("validation"))
-                .status()
-                .with_context(|| format!("running {} -m mrseat.roads", python.display()))?;
-            if !status.success() {
-                bail!("python -m mrseat.roads failed for {spec} seed {seed} ({status})");
-            }
-            files.push(file);
+        let index = "ABCDEFGH"
+            .find(class.trim())
+            .filter(|_| class.trim().len() == 1)
+            .ok_or_else(|| anyhow!("--generate {spec:?}: the class must be one of A-H"))?;
+        let speed: f64 = speed
+            .trim()
+            .parse()
+            .map_err(|_| anyhow!("--generate {spec:?}: the speed is not a number"))?;
+        for &seed in seeds {
+            let road = RoadSource::generate(&seat_cab::RoadSpec {
+                class: index as i32 + 1,
+                speed,
+                seed,
+                duration: a.duration,
+                rate: 1.0 / a.step,
+                bump: None,
+            })
+            .with_context(|| format!("--generate {spec}"))?;
+            roads.push(NamedRoad {
+                label: format!("ISO 8608 class {class}, {speed} m/s, seed {seed}"),
+                road: Arc::new(road),
+            });
         }
     }
-    Ok(files)
+    Ok(roads)
 }
 
-fn scenarios(files: &[PathBuf], a: &TuneArgs) -> Result<Vec<Scenario>> {
+fn read_roads(files: &[PathBuf]) -> Result<Vec<NamedRoad>> {
     files
         .iter()
         .map(|f| {
-            Ok(Scenario {
-                name: f.display().to_string(),
-                road: Arc::new(Road::read(f)?),
+            Ok(NamedRoad {
+                label: f.display().to_string(),
+                road: Arc::new(RoadSource::Samples(Samples::read(f)?)),
+            })
+        })
+        .collect()
+}
+
+fn scenarios(roads: &[NamedRoad], a: &TuneArgs) -> Vec<Scenario> {
+    roads
+        .iter()
+        .enumerate()
+        .map(|(k, r)| Scenario {
+            run: Run {
+                name: format!("road{k}"),
+                road: r.road.clone(),
                 duration: a.duration,
-                drop_first: a.drop_first,
+                step: a.step,
+                force_hold: ForceHold::Trapezoid,
+                plant: PlantParams::PAPER,
                 damper: Vec::new(),
                 drive: Drive::Controller(Vec::new()),
-            })
+                noise: a.noise.map(|[sigma, bias, stroke]| NoiseSpec {
+                    seed: k as u32,
+                    acceleration_sigma: sigma,
+                    acceleration_bias: bias,
+                    stroke_sigma: stroke,
+                }),
+            },
+            drop_first: a.drop_first,
         })
         .collect()
 }
@@ -180,8 +227,11 @@ fn scores(master: &Master, base: &[Scenario], settings: &[Assignment]) -> Result
     let runs: Vec<Scenario> = base
         .iter()
         .map(|s| Scenario {
-            drive: Drive::Controller(settings.to_vec()),
-            ..s.clone()
+            run: Run {
+                drive: Drive::Controller(settings.to_vec()),
+                ..s.run.clone()
+            },
+            drop_first: s.drop_first,
         })
         .collect();
     Ok(master
@@ -199,7 +249,12 @@ fn fmu_json(f: &Fmu) -> serde_json::Value {
     json!({"path": f.path(), "model": f.model_name(), "guid": f.guid(), "version": f.version()})
 }
 
-pub fn run(a: TuneArgs) -> Result<()> {
+fn main() -> Result<()> {
+    native_master::warnings::collect();
+    run(TuneArgs::parse())
+}
+
+fn run(a: TuneArgs) -> Result<()> {
     if a.population == 0 || a.iterations == 0 {
         bail!("the budget must be positive: --population and --iterations at least 1");
     }
@@ -249,19 +304,17 @@ pub fn run(a: TuneArgs) -> Result<()> {
             bail!("{} is both tuned (--param) and fixed (--set)", p.name);
         }
     }
-    let mut train_files = a.train_roads.clone();
-    let mut held_out_files = a.held_out_roads.clone();
-    if !a.generate.is_empty() {
-        let dir = a.out.with_extension("roads");
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        train_files.extend(generate_roads(&a.generate, &a.train_seeds, &dir, &a)?);
-        held_out_files.extend(generate_roads(&a.generate, &a.held_out_seeds, &dir, &a)?);
-    }
-    let train = scenarios(&train_files, &a)?;
-    let held_out = scenarios(&held_out_files, &a)?;
+    let mut train_roads = read_roads(&a.train_roads)?;
+    let mut held_out_roads = read_roads(&a.held_out_roads)?;
+    train_roads.extend(generate_roads(&a.generate, &a.train_seeds, &a)?);
+    held_out_roads.extend(generate_roads(&a.generate, &a.held_out_seeds, &a)?);
+    let train = scenarios(&train_roads, &a);
+    let held_out = scenarios(&held_out_roads, &a);
+    let labels = |r: &[NamedRoad]| r.iter().map(|r| r.label.clone()).collect::<Vec<_>>();
+    let (train_files, held_out_files) = (labels(&train_roads), labels(&held_out_roads));
     let controller_json = fmu_json(&controller);
     let damper_json = fmu_json(&damper);
-    let master = Master::new(damper, Some(controller), SeatParams::PAPER, a.step)?;
+    let master = Master::new(damper, Some(controller))?;
     let fmu = master.controller().expect("the master has the controller");
     let settings = |x: &[f64]| -> Result<Vec<Assignment>> {
         let mut s = fixed.clone();
@@ -306,22 +359,27 @@ pub fn run(a: TuneArgs) -> Result<()> {
             }),
         }),
     };
+    let bar = Progress::new("tune", a.iterations + 1, "generations");
     let outcome = crow_search(&Objective(objective), &cfg, &mut |g| {
-        println!(
-            "generation {:>3}: best {:.6} m/s2 after {} evaluations",
-            g.iteration, g.best_cost, g.evaluations
+        bar.set(
+            g.iteration + 1,
+            &format!(
+                "best {:.6} m/s2 after {} evaluations",
+                g.best_cost, g.evaluations
+            ),
         )
     })
     .map_err(|e| match e {
         SearchError::Config(m) => anyhow!("search settings: {m}"),
         SearchError::Objective(e) => e.context("an objective evaluation failed"),
     })?;
+    bar.finish();
     let tuned = settings(&outcome.best)?;
     let train_scores = scores(&master, &train, &tuned)?;
     let held_out_scores = scores(&master, &held_out, &tuned)?;
     let baseline_held_out = scores(&master, &held_out, &fixed)?;
     let elapsed = clock.elapsed().as_secs_f64();
-    let set = |files: &[PathBuf], tuned: &[f64], base: &[f64]| {
+    let set = |files: &[String], tuned: &[f64], base: &[f64]| {
         json!({
             "roads": files,
             "rms_driver_acc": tuned,
@@ -334,7 +392,7 @@ pub fn run(a: TuneArgs) -> Result<()> {
         "command": std::env::args().collect::<Vec<_>>(),
         "objective": "mean rms driver acceleration (m/s2) over the training roads after dropping drop_first s; baseline = the FMU's defaults with the fixed settings",
         "fmus": {"damper": damper_json, "controller": controller_json},
-        "scenario": {"duration_s": a.duration, "drop_first_s": a.drop_first, "step_s": a.step},
+        "scenario": {"duration_s": a.duration, "drop_first_s": a.drop_first, "step_s": a.step, "noise": a.noise},
         "fixed": a.set.iter().map(|s| s.split_once('=').map(|(n, v)| (n.trim().to_owned(), json!(v))).expect("checked above")).collect::<serde_json::Map<_, _>>(),
         "parameters": params.iter().map(|p| json!({"name": p.name, "lower": p.lower, "upper": p.upper})).collect::<Vec<_>>(),
         "tuned": params.iter().zip(&outcome.best).map(|(p, &v)| (p.name.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),

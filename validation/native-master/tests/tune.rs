@@ -1,12 +1,14 @@
-//! `export tune` on today's packed FMUs: a CI-sized tuning run, and the bad-input cases (each a
-//! clear error that leaves the output file untouched).
+//! `tune` on today's packed FMUs: a CI-sized tuning run, and the bad-input cases (each a clear
+//! error that leaves the output file untouched).
 
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn dist(name: &str) -> PathBuf {
-    let p = export::workspace_root().join("dist").join(name);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../dist")
+        .join(name);
     assert!(
         p.is_file(),
         "{} is missing: run `cargo run --release -p export` first",
@@ -31,8 +33,7 @@ fn road(dir: &Path, seed: u32, duration: f64) -> PathBuf {
 }
 
 fn tune(args: &[&str], controller: &Path, out: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_export"))
-        .arg("tune")
+    Command::new(env!("CARGO_BIN_EXE_tune"))
         .args(args)
         .arg("--damper")
         .arg(dist("MRDamper.fmu"))
@@ -56,7 +57,7 @@ fn a_tiny_tuning_run_writes_the_result_with_its_provenance() {
     let out = dir.path().join("tuned.json");
     let args = [
         "--param",
-        "omega_c=2..40",
+        "k_d=20..3000",
         "--set",
         "strategy=6",
         "--train-road",
@@ -80,8 +81,8 @@ fn a_tiny_tuning_run_writes_the_result_with_its_provenance() {
     );
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    let w = j["tuned"]["omega_c"].as_f64().unwrap();
-    assert!((2.0..=40.0).contains(&w), "{w}");
+    let w = j["tuned"]["k_d"].as_f64().unwrap();
+    assert!((20.0..=3000.0).contains(&w), "{w}");
     let history = j["history"].as_array().unwrap();
     assert_eq!(history.len(), 3);
     let costs: Vec<f64> = history
@@ -100,7 +101,7 @@ fn a_tiny_tuning_run_writes_the_result_with_its_provenance() {
             .unwrap()
             .starts_with('{')
     );
-    assert_eq!(j["command"][1], "tune");
+    assert!(j["command"][0].as_str().unwrap().ends_with("tune"));
 }
 
 /// A copy of the controller FMU whose modelDescription carries another GUID and version.
@@ -152,18 +153,18 @@ fn bad_input_is_a_clear_error_and_overwrites_nothing() {
     let roads = ["--train-road", r0, "--held-out-road", r1];
     let cases: Vec<(Vec<&str>, &Path, &str)> = vec![
         (
-            vec!["--param", "omega_c=2..40", "--held-out-road", r1],
+            vec!["--param", "k_d=20..3000", "--held-out-road", r1],
             &controller,
             "training set is empty",
         ),
         (
-            vec!["--param", "omega_c=2..40", "--train-road", r0],
+            vec!["--param", "k_d=20..3000", "--train-road", r0],
             &controller,
             "held-out set is empty",
         ),
         (
             [
-                &["--param", "omega_c=2..40", "--population", "0"][..],
+                &["--param", "k_d=20..3000", "--population", "0"][..],
                 &roads,
             ]
             .concat(),
@@ -172,7 +173,7 @@ fn bad_input_is_a_clear_error_and_overwrites_nothing() {
         ),
         (
             [
-                &["--param", "omega_c=2..40", "--iterations", "0"][..],
+                &["--param", "k_d=20..3000", "--iterations", "0"][..],
                 &roads,
             ]
             .concat(),
@@ -195,13 +196,13 @@ fn bad_input_is_a_clear_error_and_overwrites_nothing() {
             "not Real",
         ),
         (
-            [&["--param", "omega_c=40..2"][..], &roads].concat(),
+            [&["--param", "k_d=3000..20"][..], &roads].concat(),
             &controller,
             "not an interval",
         ),
         (
             [
-                &["--param", "omega_c=2..40", "--set", "strategy=seven"][..],
+                &["--param", "k_d=20..3000", "--set", "strategy=seven"][..],
                 &roads,
             ]
             .concat(),
@@ -209,9 +210,18 @@ fn bad_input_is_a_clear_error_and_overwrites_nothing() {
             "strategy = \"seven\"",
         ),
         (
-            [&["--param", "omega_c=2..40"][..], &roads].concat(),
+            [&["--param", "k_d=20..3000"][..], &roads].concat(),
             &stale,
             "another version",
+        ),
+        (
+            [
+                &["--param", "k_d=20..3000", "--set", "preset=paper"][..],
+                &roads,
+            ]
+            .concat(),
+            &controller,
+            "tune with preset = none",
         ),
     ];
     for (args, fmu, message) in cases {
