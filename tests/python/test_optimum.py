@@ -70,9 +70,17 @@ def test_one_window_beats_constant_and_skyhook_and_replays_within_1_percent(
         road, DURATION, dist_dir, 0.0, span.current_ms().tolist()
     )
     assert replay[key] == pytest.approx(claimed, rel=0.01)
-    sky = baselines.skyhook_metrics(road, DURATION, dist_dir, 0.0)
+    scenario = scenarios.Scenario(
+        name="t", speed=1.0, seed=0, duration=DURATION, drop_first=0.0,
+        road_rate=1.0 / ROAD_STEP, current=0.0,
+    )  # fmt: skip
+    np.testing.assert_array_equal(scenario.samples().z0, road.z0)  # the same road
+    by_mode = baselines.controllers(scenario, dist_dir)
     assert replay[key] <= best[key]
-    assert replay[key] <= sky[key]
+    for mode, laws in by_mode.items():
+        assert set(laws) >= {"skyhook", "sh_add", "mpc"}, mode
+        for name, m in laws.items():
+            assert replay[key] <= m[key], (mode, name)
     # The best constant current is no better than any swept one (the refinement works).
     for i in scenarios.QUICK_CURRENTS:
         assert best[key] <= baselines.fmu_metrics(road, DURATION, dist_dir, 0.0, i)[key]

@@ -32,7 +32,10 @@ from mrseat.report import (
     stats,
     sweep_data,
     table2,
+    table4,
 )
+from mrseat.report.document import Doc
+from mrseat.report.inputs import Inputs
 from mrseat.scenarios import (
     Scenario,
     ScenarioError,
@@ -707,3 +710,45 @@ def test_preset_and_sensor_rows_and_the_paper_comparable_run(tmp_path):
         "ICSA-ANFIS-ADRC (preset = paper, sensors = ideal)",
         "ICSA-ANFIS-ADRC (preset = tuned, sensors = realistic, sensor noise)",
     ]
+
+
+def test_the_headline_table_shows_the_papers_numbers_on_the_paper_rows(tmp_path):
+    """Rows carry their variant (preset, sensing) in the label; the paper's number goes on
+    the row that runs the strategy as the paper does, keyed by the control, not the label.
+    All twelve of the paper's Table 4 numbers (3 ADRC strategies x 4 roads) appear."""
+    runs = []
+    for speed in (1.0, 2.0):
+        for shock in (False, True):
+            for s in (names.ANFIS, names.CSA, names.ICSA):
+                for preset, sensors, noise in (
+                    ("paper", "ideal", False),
+                    ("tuned", "realistic", True),
+                ):
+                    runs.append(
+                        (
+                            Scenario(
+                                name=f"{speed}_{shock}_{s}_{preset}",
+                                speed=speed,
+                                seed=0,
+                                shock=shock,
+                                strategy=s,
+                                controller={"preset": preset, "sensors": sensors},
+                                sensor_noise=noise,
+                            ),
+                            0.5,
+                        )
+                    )
+    inp = Inputs(tmp_path, tmp_path, _sweep_of(tmp_path, runs), tmp_path / "out")
+    doc = Doc("t")
+    table4.main_table(doc, inp)
+    rows = {r[0]: r[1:] for r in _rows_all(doc.markdown()) if len(r) == 9}
+    rows.pop("control")  # the header
+    shown = []
+    for label, cells in rows.items():
+        papers = cells[1::2]
+        if "preset = paper" in label:
+            shown += papers
+        else:
+            assert set(papers) == {"—"}, label
+    expected = [f"{v:.3f}" for row in paper.PAPER["table4"].values() for v in row]
+    assert sorted(shown) == sorted(expected) and len(shown) == 12

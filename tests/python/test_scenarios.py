@@ -448,6 +448,18 @@ def test_the_default_matrix_runs_every_preset_and_sensor_mode_of_the_fmu():
     assert catalogue.matrix_variants(plain, quick=False) == [scenarios.Variant()]
 
 
+def test_the_sensing_modes_are_the_tuned_presets_sets(dist_dir):
+    """The modes the sweeps and the optimum run are the sets `mrseat.presets` tunes (and the
+    FMU's preset holds), the cab accelerometer only in the last."""
+    from mrseat import interface, presets
+
+    cat = catalogue.read_catalogue(dist_dir / interface.CONTROLLER_FILE)
+    modes = catalogue.sensing_modes(cat)
+    assert [m.tag for m in modes] == list(presets.MODES)
+    assert [m.sensor_noise for m in modes] == [False, True, True]
+    assert [m.controller.get(catalogue.CAB) for m in modes] == [None, False, True]
+
+
 def test_noisy_variants_tell_the_controller_the_noise_the_master_adds(dist_dir):
     """With the master's sensor noise on, the controller's filters get its variances
     (`sensors.filter_variances`), and those are the variances of the noise drawn."""
@@ -460,7 +472,9 @@ def test_noisy_variants_tell_the_controller_the_noise_the_master_adds(dist_dir):
         for v in catalogue.matrix_variants(cat, False) + catalogue.noise_variants(cat)
         if v.sensor_noise
     ]
-    assert len(noisy) == 3
+    # (paper, tuned) x (realistic, realistic with the cab accelerometer), and the two modes in
+    # the robustness matrix.
+    assert len(noisy) == 6
     for v in noisy:
         assert {k: v.controller[k] for k in told} == told, v.tag
     for v in catalogue.matrix_variants(cat, False):

@@ -10,6 +10,7 @@ use fmi::fmi2::instance::{CoSimulation, Common, Instance};
 use fmi::traits::{FmiImport, FmiStatus};
 use integration_tests::{capture_logs, import, messages};
 use mr_damper::{DamperParams, MrDamper, SolverSettings};
+use seat_controller::{Family, STRATEGIES};
 
 const H: f64 = 1e-3;
 const M_S: f64 = 10.0;
@@ -31,10 +32,27 @@ fn vr(import: &Fmi2Import, name: &str) -> u32 {
 }
 
 fn controller(import: &Fmi2Import, name: &str, strategy: i32) -> Instance<CS> {
+    controller_with(import, name, strategy, &[])
+}
+
+/// A controller with Real (or Integer, by value) parameters set before initialisation.
+fn controller_with(
+    import: &Fmi2Import,
+    name: &str,
+    strategy: i32,
+    reals: &[(&str, f64)],
+) -> Instance<CS> {
     let mut c = import.instantiate_cs(name, false, true).unwrap();
     c.setup_experiment(None, 0.0, None).unwrap();
     c.set_integer(&[vr(import, "strategy")], &[strategy])
         .unwrap();
+    for &(n, v) in reals {
+        if n == "mpc_max_iterations" {
+            c.set_integer(&[vr(import, n)], &[v as i32]).unwrap();
+        } else {
+            c.set_real(&[vr(import, n)], &[v]).unwrap();
+        }
+    }
     Common::enter_initialization_mode(&mut c).unwrap();
     Common::exit_initialization_mode(&mut c).unwrap();
     c
@@ -118,28 +136,96 @@ fn run(
 fn every_strategy_closes_the_loop_for_10_s() {
     capture_logs();
     let import = import("SeatController");
-    for strategy in 0..=6 {
-        let mut c = controller(&import, &format!("strategy-{strategy}"), strategy);
+    for f in STRATEGIES {
+        let strategy = f.code;
+        let mut c = controller(&import, &format!("strategy-{}", f.name), strategy);
         let mut plant = Plant::new();
         let currents = run(&import, &mut c, &mut plant, 0, 10_000);
         assert!(
             currents
                 .iter()
                 .all(|i| i.is_finite() && (0.0..=3.0).contains(i)),
-            "strategy {strategy}"
+            "strategy {}",
+            f.name
         );
         assert!(
             plant.z.abs() < 0.1 && plant.z.is_finite(),
-            "strategy {strategy}: seat at {} m",
+            "strategy {}: seat at {} m",
+            f.name,
             plant.z
         );
         let varies = currents.iter().any(|&i| i != currents[0]);
         assert_eq!(
             varies,
-            strategy >= 2,
-            "strategy {strategy}: the current varies only when controlled"
+            f.family != Family::Passive,
+            "strategy {}: the current varies only when controlled",
+            f.name
         );
+        assert_eq!(integer(&import, &mut c, "fallback_count"), 0, "{}", f.name);
     }
+}
+
+fn integer(import: &Fmi2Import, c: &mut Instance<CS>, name: &str) -> i32 {
+    let mut v = [0];
+    c.get_integer(&[vr(import, name)], &mut v).unwrap();
+    v[0]
+}
+
+const MPC: i32 = 10;
+
+/// Forces an MPC fault by a parameter: every faulty sample falls back to `sh_add` (counted in
+/// `fallback_count`), one warning names the cause, the damper never gets a non-finite current.
+fn mpc_fault(name: &str, setting: (&str, f64), cause: &str) {
+    capture_logs();
+    let import = import("SeatController");
+    assert_eq!(
+        STRATEGIES.iter().find(|f| f.name == "mpc").map(|f| f.code),
+        Some(MPC)
+    );
+    let mut c = controller_with(&import, name, MPC, &[setting]);
+    let mut plant = Plant::new();
+    let currents = run(&import, &mut c, &mut plant, 0, 2000);
+    assert!(
+        currents
+            .iter()
+            .all(|i| i.is_finite() && (0.0..=3.0).contains(i))
+    );
+    assert!(plant.z.is_finite() && plant.z.abs() < 0.1);
+    let fallbacks = integer(&import, &mut c, "fallback_count");
+    assert!(fallbacks > 0, "{name}: no fallback");
+    let warnings: Vec<String> = messages(name)
+        .into_iter()
+        .filter(|m| m.contains("fell back"))
+        .collect();
+    assert_eq!(
+        warnings.len(),
+        1,
+        "{name}: one warning per run: {warnings:?}"
+    );
+    assert!(warnings[0].contains(cause), "{name}: {warnings:?}");
+    assert!(
+        warnings[0].contains("samples so far"),
+        "{name}: {warnings:?}"
+    );
+}
+
+#[test]
+fn a_non_finite_mpc_estimate_falls_back_to_sh_add() {
+    // A road intensity at the edge of f64: the filter's covariance overflows at the first step.
+    mpc_fault(
+        "mpc-nan",
+        ("mpc_road_intensity", 1e308),
+        "state estimate is not finite",
+    );
+}
+
+#[test]
+fn an_mpc_qp_at_its_iteration_cap_falls_back_to_sh_add() {
+    mpc_fault(
+        "mpc-cap",
+        ("mpc_max_iterations", 1.0),
+        "QP reached the iteration cap",
+    );
 }
 
 #[test]

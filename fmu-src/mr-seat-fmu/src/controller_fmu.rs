@@ -476,9 +476,9 @@ impl ControllerFmu {
     fn report(&mut self, o: &Output, log: &mut dyn Log) -> Outcome {
         let fell_back = o.fallbacks > self.fallbacks;
         self.fallbacks = o.fallbacks;
-        if fell_back && !self.falling_back {
+        if let (Some(cause), false) = (o.fallback, self.falling_back) {
             log.warning(&format!(
-                "strategy {} fell back to sh_add ({} samples so far; logged once per run of them, counted in fallback_count)",
+                "strategy {} fell back to sh_add: {cause} ({} samples so far; logged once per run of them, counted in fallback_count)",
                 self.controller.strategy().facts().name,
                 o.fallbacks
             ));

@@ -3,7 +3,7 @@
 
 use crate::adrc::{Adrc, washout};
 use crate::error::{ControllerError, StateError, StepError, Warning};
-use crate::law::{Law, Memory, Situation};
+use crate::law::{Fallback, Law, Memory, Situation};
 use crate::leso::Leso;
 use crate::limiter::limit;
 use crate::params::{ControllerParams, Reference, Sensors};
@@ -46,6 +46,8 @@ pub struct Output {
     pub disturbance_estimate: f64,
     /// Set when the step had to hold or restart something; see [`Warning`].
     pub warning: Option<Warning>,
+    /// Why the law fell back to its simpler rule at this sample, if it did.
+    pub fallback: Option<Fallback>,
     /// Samples at which the law fell back to its simpler rule since the start (a running count).
     pub fallbacks: u64,
     /// Samples that came with a [`Warning`] since the start, this one included.
@@ -320,7 +322,7 @@ impl SeatController {
         self.state.force_demand = decision.demand;
         self.state.force_command = command;
         self.state.law = memory;
-        self.state.fallbacks += u64::from(decision.fallback);
+        self.state.fallbacks += u64::from(decision.fallback.is_some());
         self.state.warnings += u64::from(warning.is_some());
         Output {
             current,
@@ -328,6 +330,7 @@ impl SeatController {
             force_command: command,
             disturbance_estimate: z[2],
             warning,
+            fallback: decision.fallback,
             fallbacks: self.state.fallbacks,
             warnings: self.state.warnings,
         }
@@ -366,6 +369,7 @@ impl SeatController {
             force_command: s.force_command,
             disturbance_estimate: s.estimates.map_or(0.0, |e| e.leso[2]),
             warning: Some(warning),
+            fallback: None,
             fallbacks: s.fallbacks,
             warnings: s.warnings,
         }

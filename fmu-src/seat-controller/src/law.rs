@@ -48,7 +48,7 @@ impl Situation<'_> {
         Decision {
             current: i,
             demand: self.force_at(i),
-            fallback: false,
+            fallback: None,
         }
     }
 
@@ -65,8 +65,32 @@ pub(crate) struct Decision {
     pub current: f64,
     /// The force the law asks of the damper \[N\].
     pub demand: f64,
-    /// The law could not decide as designed and fell back (counted, warned once per run).
-    pub fallback: bool,
+    /// Why the law could not decide as designed and fell back (counted, warned once per run).
+    pub fallback: Option<Fallback>,
+}
+
+/// Why a law fell back to its fallback law for a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fallback {
+    /// The law's state estimate is not finite.
+    NonFiniteEstimate,
+    /// The law's QP reached its iteration cap.
+    IterationCap,
+    /// The law's QP met a non-finite number or a Hessian that is not positive definite.
+    Numerical,
+    /// The law's QP had a lower bound above its upper bound.
+    Infeasible,
+}
+
+impl std::fmt::Display for Fallback {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Fallback::NonFiniteEstimate => "its state estimate is not finite",
+            Fallback::IterationCap => "its QP reached the iteration cap",
+            Fallback::Numerical => "its QP met a non-finite number or a non-positive pivot",
+            Fallback::Infeasible => "its QP's bounds cross",
+        })
+    }
 }
 
 /// A control law.

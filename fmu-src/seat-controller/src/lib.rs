@@ -47,6 +47,7 @@ mod sensing;
 mod strategy;
 
 pub use controller::{ControllerState, Measurements, Output, SeatController};
+pub use law::Fallback;
 
 /// Inputs of the inverse model: stroke [m], stroke velocity [m/s], force [N], previous current [A].
 pub const INVERSE_INPUTS: usize = 4;

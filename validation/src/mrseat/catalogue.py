@@ -12,7 +12,6 @@ refuses an unknown name or a value outside the declared range or enumeration.
 
 from __future__ import annotations
 
-import itertools
 import math
 import numbers
 import zipfile
@@ -27,6 +26,7 @@ from mrseat.scenarios import Variant
 
 STRATEGY = "strategy"  # the parameter that selects the control law (a stable name, docs/design.md)
 PRESET, SENSORS = "preset", "sensors"  # enumerations the default sweep varies
+CAB = "cab_accelerometer"  # Boolean: realistic sensing with the cab floor accelerometer
 
 
 class CatalogueError(ValueError):
@@ -204,28 +204,47 @@ def read_catalogue(path: str | Path) -> Catalogue:
     return from_model_description(md, str(path))
 
 
+def sensing_modes(cat: Catalogue) -> list[Variant]:
+    """The sensing modes of the FMU, tagged as the tuned preset's keys: the first ``sensors``
+    value (ideal) at the FMU's defaults, noise off; every other value with the master's sensor
+    noise on and its variances told to the filters, without and (``cab_accelerometer``) with
+    the cab floor accelerometer. One plain mode for an FMU without ``sensors``."""
+    p = cat.parameters.get(SENSORS)
+    if p is None or p.type != "Enumeration":
+        return [Variant()]
+    modes = [Variant(p.items[0].name, {}, False)]
+    for i in p.items[1:]:
+        settings = {SENSORS: i.name} | told(cat, True)
+        if CAB in cat.parameters:
+            modes.append(Variant(i.name, settings | {CAB: False}, True))
+            modes.append(Variant(f"{i.name}_{CAB}", settings | {CAB: True}, True))
+        else:
+            modes.append(Variant(i.name, settings, True))
+    return modes
+
+
 def matrix_variants(cat: Catalogue, quick: bool) -> list[Variant]:
-    """The controller settings the default sweep runs: every ``preset`` × every
-    ``sensors`` value the FMU has (the master's noise on with any but the first, ideal,
-    sensor value, the controller's filters told its variances), or only the first of each
-    (the FMU lists ``paper`` and ``ideal`` first) when ``quick``; one plain variant for an
-    FMU without these parameters."""
-    axes = []
-    for name in (PRESET, SENSORS):
-        p = cat.parameters.get(name)
-        if p is not None and p.type == "Enumeration":
-            # preset = none runs the parameters as written: at the start values that is what
-            # preset = tuned runs with ideal sensors, so the matrix does not repeat it.
-            items = [i.name for i in p.items if (name, i.name) != (PRESET, "none")]
-            axes.append(
-                [(name, k, v) for k, v in enumerate(items[:1] if quick else items)]
-            )
+    """The controller settings the default sweep runs: every ``preset`` × every sensing mode
+    (`sensing_modes`), or only the first of each (the FMU lists ``paper`` and ``ideal``
+    first) when ``quick``; one plain variant for an FMU without these parameters."""
+    presets = [None]
+    p = cat.parameters.get(PRESET)
+    if p is not None and p.type == "Enumeration":
+        # preset = none runs the parameters as written: at the start values that is what
+        # preset = tuned runs with ideal sensors, so the matrix does not repeat it.
+        presets = [i.name for i in p.items if i.name != "none"]
+    modes = sensing_modes(cat)
+    if quick:
+        presets, modes = presets[:1], modes[:1]
     variants = []
-    for combo in itertools.product(*axes):
-        controller = {name: value for name, _, value in combo}
-        noise = any(name == SENSORS and k > 0 for name, k, _ in combo)
-        tag = "_".join(str(value) for _, _, value in combo)
-        variants.append(Variant(tag, controller | told(cat, noise), noise))
+    for preset in presets:
+        for mode in modes:
+            first = {} if preset is None else {PRESET: preset}
+            sensing = mode.controller or (
+                {SENSORS: mode.tag} if SENSORS in cat.parameters else {}
+            )
+            tag = "_".join(x for x in (preset, mode.tag) if x)
+            variants.append(Variant(tag, first | sensing, mode.sensor_noise))
     return variants
 
 
@@ -240,14 +259,7 @@ def told(cat: Catalogue, noise: bool) -> dict[str, float]:
 
 def noise_variants(cat: Catalogue) -> list[Variant]:
     """The sensor settings of the robustness matrix: noise off (the FMU's defaults, ideal
-    sensing), and noise on with every other ``sensors`` value the FMU has (realistic
-    sensing fed the master's noisy signals, its filters told their variances); only the
-    first for an FMU without it."""
-    variants = [Variant()]
-    p = cat.parameters.get(SENSORS)
-    if p is not None and p.type == "Enumeration":
-        variants += [
-            Variant(f"noisy_{i.name}", {SENSORS: i.name} | told(cat, True), True)
-            for i in p.items[1:]
-        ]
-    return variants
+    sensing), and noise on with every other sensing mode (`sensing_modes`)."""
+    return [Variant()] + [
+        Variant(f"noisy_{m.tag}", m.controller, True) for m in sensing_modes(cat)[1:]
+    ]

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter
 
@@ -39,7 +40,67 @@ COLOURS = {
 }
 
 
+def shared_legend(fig: Figure, axes: Sequence, fontsize: float = 7.0) -> None:
+    """One legend for all ``axes`` (each label once), below the panels and outside them: a
+    legend per panel covers the data and squeezes the panels when the labels are many."""
+    handles: dict[str, object] = {}
+    for ax in axes:
+        for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            handles.setdefault(label, h)
+    if handles:
+        width, height = fig.get_size_inches()
+        longest = max(len(label) for label in handles)
+        # About 0.075 in per character at 7 pt, 1 in of marker and padding per column.
+        per_column = 0.075 * longest * fontsize / 7.0 + 1.0
+        columns = max(1, min(len(handles), int(width / per_column)))
+        rows = -(-len(handles) // columns)
+        fig.set_size_inches(width, height + 0.2 * rows * fontsize / 7.0)
+        fig.legend(
+            list(handles.values()),
+            list(handles),
+            loc="outside lower center",
+            ncol=columns,
+            fontsize=fontsize,
+        )
+
+
+def legend_problems(fig: Figure) -> list[str]:
+    """What is wrong with the figure's legends once drawn: a legend that extends past the
+    figure, or one inside an axes that covers more than a third of it."""
+    canvas = FigureCanvasAgg(fig)  # the renderer savefig uses for PNG
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    frame = fig.bbox
+    problems = []
+    legends = [(None, lg) for lg in fig.legends] + [
+        (ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None
+    ]
+    for ax, lg in legends:
+        box = lg.get_window_extent(renderer)
+        if (
+            box.x0 < frame.x0 - 1
+            or box.y0 < frame.y0 - 1
+            or box.x1 > frame.x1 + 1
+            or box.y1 > frame.y1 + 1
+        ):
+            problems.append(f"a legend extends past the figure ({box} in {frame})")
+        if ax is not None:
+            area = ax.get_window_extent(renderer)
+            inter_w = max(0.0, min(box.x1, area.x1) - max(box.x0, area.x0))
+            inter_h = max(0.0, min(box.y1, area.y1) - max(box.y0, area.y0))
+            share = inter_w * inter_h / (area.width * area.height)
+            if share > 1 / 3:
+                problems.append(
+                    f"a legend covers {share:.0%} of its axes {ax.get_title()!r}"
+                )
+    return problems
+
+
 def _save(fig: Figure, path: str | Path) -> Path:
+    """Writes the figure; a legend past the figure or over a third of its axes is an error."""
+    problems = legend_problems(fig)
+    if problems:
+        raise ValueError(f"{path}: " + "; ".join(problems))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=DPI)
@@ -226,13 +287,13 @@ def rms_bars(groups: Sequence[tuple[str, Sequence[Bar]]], path: str | Path) -> P
     ax.set_ylabel("rms driver acceleration [m/s²]")
     ax.set_title("rms driver acceleration by control and road (bars: seed range)")
     ax.grid(True, axis="y", alpha=0.3)
-    ax.legend(fontsize=8, ncol=3, loc="upper left")
+    shared_legend(fig, [ax], fontsize=8)
     top = max(
         [b.high for _, bars in groups for b in bars]
         + [b.paper for _, bars in groups for b in bars if b.paper is not None],
         default=1.0,
     )
-    ax.set_ylim(0.0, 1.35 * top)
+    ax.set_ylim(0.0, 1.1 * top)
     return _save(fig, path)
 
 
@@ -275,7 +336,7 @@ def comfort_travel(
         ax.set_xlabel("rms stroke [mm]")
         ax.set_ylabel("rms driver acceleration [m/s²]")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=6)
+    shared_legend(fig, axes)
     return _save(fig, path)
 
 
@@ -311,5 +372,5 @@ def against_mass(
         ax.set_xlabel("driver mass m_b [kg]")
         ax.set_ylabel("rms driver acceleration [m/s²]")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=6, ncol=2)
+    shared_legend(fig, axes)
     return _save(fig, path)

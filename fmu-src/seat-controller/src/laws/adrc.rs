@@ -112,7 +112,7 @@ impl Law for AdrcLaw {
         Decision {
             current,
             demand: s.demand,
-            fallback: false,
+            fallback: None,
         }
     }
 }

@@ -23,7 +23,8 @@ use serde_json::json;
 #[derive(Parser)]
 #[command(about = "Tune controller parameters with ICSA through the native master")]
 pub struct TuneArgs {
-    /// A parameter to tune, `name=lo..hi` in the parameter's unit (repeatable, Real parameters).
+    /// A parameter to tune, `name=lo..hi` in the parameter's unit, or `name=log:lo..hi` searched
+    /// on the logarithm (weights spanning decades; `0 < lo`) (repeatable, Real parameters).
     #[arg(long = "param", required = true)]
     params: Vec<String>,
     /// A fixed controller parameter, `name=value` (enumerations by item name or code; repeatable).
@@ -96,11 +97,33 @@ struct Param {
     name: String,
     lower: f64,
     upper: f64,
+    /// Searched on `log10` of the value.
+    log: bool,
+}
+
+impl Param {
+    /// The box the search works in.
+    fn search_bounds(&self) -> (f64, f64) {
+        if self.log {
+            (self.lower.log10(), self.upper.log10())
+        } else {
+            (self.lower, self.upper)
+        }
+    }
+
+    /// The parameter's value at a point of the search box.
+    fn value(&self, x: f64) -> f64 {
+        if self.log { 10f64.powf(x) } else { x }
+    }
 }
 
 fn parse_param(text: &str) -> Result<Param> {
-    let bad = || anyhow!("--param {text:?} is not name=lo..hi");
+    let bad = || anyhow!("--param {text:?} is not name=lo..hi or name=log:lo..hi");
     let (name, range) = text.split_once('=').ok_or_else(bad)?;
+    let (log, range) = match range.trim().strip_prefix("log:") {
+        Some(r) => (true, r),
+        None => (false, range),
+    };
     let (lo, hi) = range.split_once("..").ok_or_else(bad)?;
     let (lower, upper): (f64, f64) = (
         lo.trim().parse().map_err(|_| bad())?,
@@ -109,10 +132,14 @@ fn parse_param(text: &str) -> Result<Param> {
     if !(lower.is_finite() && upper.is_finite() && lower < upper) {
         bail!("--param {name}: the bounds {lower}..{upper} are not an interval");
     }
+    if log && lower <= 0.0 {
+        bail!("--param {name}: a logarithmic search needs a positive lower bound, not {lower}");
+    }
     Ok(Param {
         name: name.trim().to_owned(),
         lower,
         upper,
+        log,
     })
 }
 
@@ -319,7 +346,7 @@ fn run(a: TuneArgs) -> Result<()> {
     let settings = |x: &[f64]| -> Result<Vec<Assignment>> {
         let mut s = fixed.clone();
         for (p, &v) in params.iter().zip(x) {
-            s.push(fmu.real_assignment(&p.name, v)?);
+            s.push(fmu.real_assignment(&p.name, p.value(v))?);
         }
         Ok(s)
     };
@@ -341,9 +368,10 @@ fn run(a: TuneArgs) -> Result<()> {
         }
         Ok((cost, ()))
     };
-    let widths: Vec<f64> = params.iter().map(|p| p.upper - p.lower).collect();
+    let bounds: Vec<(f64, f64)> = params.iter().map(Param::search_bounds).collect();
+    let widths: Vec<f64> = bounds.iter().map(|(l, u)| u - l).collect();
     let cfg = CrowConfig {
-        bounds: params.iter().map(|p| (p.lower, p.upper)).collect(),
+        bounds,
         population: a.population,
         iterations: a.iterations,
         awareness_probability: 0.1,
@@ -394,8 +422,8 @@ fn run(a: TuneArgs) -> Result<()> {
         "fmus": {"damper": damper_json, "controller": controller_json},
         "scenario": {"duration_s": a.duration, "drop_first_s": a.drop_first, "step_s": a.step, "noise": a.noise},
         "fixed": a.set.iter().map(|s| s.split_once('=').map(|(n, v)| (n.trim().to_owned(), json!(v))).expect("checked above")).collect::<serde_json::Map<_, _>>(),
-        "parameters": params.iter().map(|p| json!({"name": p.name, "lower": p.lower, "upper": p.upper})).collect::<Vec<_>>(),
-        "tuned": params.iter().zip(&outcome.best).map(|(p, &v)| (p.name.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
+        "parameters": params.iter().map(|p| json!({"name": p.name, "lower": p.lower, "upper": p.upper, "log": p.log})).collect::<Vec<_>>(),
+        "tuned": params.iter().zip(&outcome.best).map(|(p, &v)| (p.name.clone(), json!(p.value(v)))).collect::<serde_json::Map<_, _>>(),
         "search": {
             "algorithm": "icsa",
             "population": a.population,
@@ -406,6 +434,7 @@ fn run(a: TuneArgs) -> Result<()> {
             "best_cost": outcome.best_cost,
         },
         "history": outcome.history,
+        "history_note": "points in the search box: log10 of the value for log parameters",
         "train": set(&train_files, &train_scores, &baseline_train),
         "held_out": set(&held_out_files, &held_out_scores, &baseline_held_out),
         "timing": {"one_evaluation_s": one_evaluation, "total_s": elapsed},

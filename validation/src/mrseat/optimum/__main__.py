@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import bouc_wen_ref, catalogue, interface, metrics, scenarios
+from mrseat import bouc_wen_ref, metrics, scenarios
 from mrseat.seat_model import SeatParams
 
 from . import baselines, smoothing
@@ -74,7 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     start = time.perf_counter()
     key = "wk_rms_driver" if args.objective == "wk" else "rms_driver_acc"
-    road = scenarios.Scenario(
+    scenario = scenarios.Scenario(
         name="optimum",
         speed=args.speed,
         seed=args.seed,
@@ -84,7 +84,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         drop_first=args.drop,
         road_rate=1.0 / ROAD_STEP,
         current=0.0,  # a scenario needs a control; its road does not depend on it
-    ).samples()
+    )
+    road = scenario.samples()
     n = round(args.duration / ROAD_STEP)
     road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
     damper = bouc_wen_ref.DamperParams()
@@ -126,15 +127,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     claimed_signal = span.a_w_nlp if settings.wk else span.acc_nlp
     claimed = _rms_after(claimed_signal, args.drop)
-    strategies = catalogue.read_catalogue(
-        args.dist / interface.CONTROLLER_FILE
-    ).strategies
-    controllers = {
-        s.name: baselines.controller_metrics(
-            road, args.duration, args.dist, args.drop, s.value
-        )
-        for s in strategies
-    }
+    by_mode = baselines.controllers(scenario, args.dist)
+    ideal = next(iter(by_mode))  # the first mode: the FMU's defaults
+    controllers = by_mode[ideal]
     sky = controllers["skyhook"]
     opt, const, skyv = float(replay[key]), float(best[key]), float(sky[key])
     i_max = damper.I_max
@@ -179,6 +174,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             name: (const - float(m[key])) / (const - opt)
             for name, m in controllers.items()
         },
+        "sensing": {
+            mode: {
+                "metrics": ms,
+                "gap_share": {
+                    name: (const - float(m[key])) / (const - opt)
+                    for name, m in ms.items()
+                },
+            }
+            for mode, ms in by_mode.items()
+        },
         "smoothing_force_nrms": smoothing.force_errors(
             damper, (None, *sorted(set(args.eps)))
         ),
@@ -198,7 +203,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     if abs(opt / claimed - 1.0) > REPLAY_TOLERANCE:
         failures.append(f"the FMU replay {opt:.6g} misses the claimed {claimed:.6g}")
     for name, value in [("best constant", const)] + [
-        (n, float(m[key])) for n, m in controllers.items()
+        (f"{n} ({mode})", float(m[key]))
+        for mode, ms in by_mode.items()
+        for n, m in ms.items()
     ]:
         if opt > value:
             failures.append(f"the optimum {opt:.6g} is above {name}'s {value:.6g}")

@@ -1,16 +1,19 @@
-"""The judges of the optimum, all through the FMUs on `mrseat.cosim`: a current schedule replayed
-through `MRDamper.fmu`, the best constant current (sweep, then a bounded scalar refinement) and
-the controllers of `SeatController.fmu` (skyhook and every other strategy)."""
+"""The judges of the optimum, all through the FMUs: a current schedule replayed through
+`MRDamper.fmu` and the best constant current (sweep, then a bounded scalar refinement) on the fmpy
+master (`mrseat.cosim`), the controllers of `SeatController.fmu` (every strategy in every sensing
+mode) on the native master (`mrseat.native`, the engine of the sweeps, so that a law's figure here
+is the one of the sweep on the same road)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 from scipy import optimize
 
-from mrseat import catalogue, cosim, fmu_slaves, interface, scenarios
+from mrseat import catalogue, cosim, fmu_slaves, interface, native, scenarios
 
 REFINE_XATOL = 0.005  # A, tolerance of the best constant current's refinement
 
@@ -30,28 +33,46 @@ def fmu_metrics(
     return result.evaluate(drop_first)
 
 
-def controller_metrics(
-    road: interface.RoadSamples,
-    duration: float,
-    dist: Path,
-    drop_first: float,
-    strategy: int,
-) -> dict[str, object]:
-    """A `SeatController.fmu` strategy (its enumeration code) at the FMU's defaults."""
-    damper = fmu_slaves.FmuDamper(fmu_slaves.load_fmu(dist / interface.DAMPER_FILE))
-    controller = fmu_slaves.FmuController(
-        fmu_slaves.load_fmu(dist / interface.CONTROLLER_FILE), {"strategy": strategy}
+def controllers(
+    scenario: scenarios.Scenario, dist: Path
+) -> dict[str, dict[str, dict[str, object]]]:
+    """Every strategy at the FMU's defaults in every sensing mode (`catalogue.sensing_modes`)
+    on ``scenario``'s road, metrics after its ``drop_first``: ``{mode: {strategy: metrics}}``."""
+    damper, controller = fmu_slaves.find_fmus(dist)
+    cat = catalogue.read_catalogue(controller)
+    modes = catalogue.sensing_modes(cat)
+    runs = [
+        replace(
+            scenario,
+            name=f"{scenario.name}_{mode.tag}_{s.name}",
+            strategy=s.name,
+            current=None,
+            controller=dict(mode.controller),
+            sensor_noise=mode.sensor_noise,
+        )
+        for mode in modes
+        for s in cat.strategies
+    ]
+    results = iter(
+        native.run_chunk(
+            runs,
+            damper,
+            controller,
+            controller_values=lambda s: cat.start_values(s.strategy, s.controller),
+            threads=0,
+        )
     )
-    result = cosim.simulate(road, duration, damper, controller)
-    return result.evaluate(drop_first)
-
-
-def skyhook_metrics(
-    road: interface.RoadSamples, duration: float, dist: Path, drop_first: float
-) -> dict[str, object]:
-    cat = catalogue.read_catalogue(dist / interface.CONTROLLER_FILE)
-    strategy = cat.strategy("skyhook").value
-    return controller_metrics(road, duration, dist, drop_first, strategy)
+    out: dict[str, dict[str, dict[str, object]]] = {}
+    for mode in modes:
+        out[mode.tag] = {}
+        for s in cat.strategies:
+            r = next(results)
+            if r.status != "ok":
+                raise native.NativeError(f"{r.scenario.name}: {r.error}")
+            out[mode.tag][s.name] = cosim.run_metrics(
+                r.table, scenario.step, scenario.drop_first, True
+            )
+    return out
 
 
 def best_constant(

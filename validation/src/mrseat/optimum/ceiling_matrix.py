@@ -4,9 +4,10 @@ first seed, beside the full optimum and the best constant current on the same sp
 
 Every road: the preview ``P`` = 0, 50, 100 and 200 ms at the horizon ``H`` = 0.3 s; the horizon
 0.6 and 1 s at ``P`` = 0 on the 1 m/s random road (``--full``: on every road). The span is the
-optimum's first `SPAN` s, its metric over ``[DROP, SPAN]`` s (the optimum's own start of the
-metric); the full optimum on that span is its currents (``DIR/<road>_s<seed>/currents.csv``)
-replayed through `MRDamper.fmu`, the best constant current is searched on it again.
+optimum's span (`SPAN` s), its metric over ``[DROP, SPAN]`` s, as the optimum's; the full
+optimum on that span is its currents (``DIR/<road>_s<seed>/currents.csv``) replayed through
+`MRDamper.fmu`, the best constant current is searched on it again. The longest runs (the longest
+horizon) go first, so that the workers end together.
 
 Checked like the optimum: each run's currents replayed through `MRDamper.fmu` give the exact
 replay's cost within 1 %, and no ceiling is below the full optimum of its span (a causal law
@@ -32,10 +33,10 @@ from mrseat import bouc_wen_ref, metrics, scenarios
 from mrseat.seat_model import SeatParams
 
 from . import baselines, ceiling
-from .matrix import ROADS
+from .matrix import DROP, ROADS
+from .matrix import DURATION as SPAN
 from .model import MM, ROAD_STEP
 
-SPAN, DROP = 8.0, 4.0  # s
 PREVIEWS = (0.0, 0.05, 0.1, 0.2)  # s
 HORIZON = 0.3  # s, of the preview study
 HORIZONS = (0.6, 1.0)  # s, the horizon study (at P = 0)
@@ -162,7 +163,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     a.out.mkdir(parents=True, exist_ok=True)
     records = {}
     with ProcessPoolExecutor(a.jobs) as pool:
-        futures = {pool.submit(solve, r, a.dist, span, drop, jit): r for r in runs}
+        longest_first = sorted(runs, key=lambda r: -r.horizon)
+        futures = {
+            pool.submit(solve, r, a.dist, span, drop, jit): r for r in longest_first
+        }
         refs = {
             road: pool.submit(references, road, a.seed, a.optimum, a.dist, span, drop)
             for road in ROADS

@@ -1,8 +1,8 @@
-"""``python -m mrseat.optimum.matrix --dist dist --out DIR [--quick] [--jobs N]``: the
+"""``python -m mrseat.optimum.matrix --dist dist --out DIR [--quick] [--studies] [--jobs N]``: the
 semi-active optimum (`python -m mrseat.optimum`) on the four Table 4 roads (1 and 2 m/s, random
-and shock) for several road seeds, one process per road and seed, and at the first seed two
-studies: the W_k-weighted objective on every road, and longer windows on the 2 m/s shock road
-(the window edges must not matter).
+and shock) at road seed 0, `DURATION` s each, one process per road. ``--studies`` adds a second
+seed and, at the first, the W_k-weighted objective on every road and longer windows on the 2 m/s
+shock road (the window edges must not matter), at `STUDY_DURATION` s.
 
 Writes ``DIR/<run>/`` (each run's ``summary.json``, ``currents.csv`` and ``log.txt``; ``<run>``
 is ``<road>_s<seed>``, with ``_wk`` or ``_long`` for the studies) and ``DIR/optimum.json``:
@@ -31,9 +31,12 @@ from mrseat.scenarios import SPEEDS
 
 from .windows import KEEP, WINDOW
 
-SEEDS = (0, 1)
-DURATION = 20.0  # s per road and seed
-DROP = 4.0  # s dropped before the metrics
+SEEDS = (0,)
+STUDY_SEEDS = (0, 1)
+# s per road: the metric's 8 s after the first 3 s (the plant from rest settles in about 2 s)
+# in three windows; the studies at the earlier 20 s (dropping 4 s).
+DURATION, DROP = 11.0, 3.0
+STUDY_DURATION, STUDY_DROP = 20.0, 4.0
 LONG_ROAD = "v2_shock"  # the window study's road: the bump is where edges could matter
 
 
@@ -46,6 +49,11 @@ class Size:
 
 FULL = Size(
     ("--duration", f"{DURATION:g}", "--drop", f"{DROP:g}"), (WINDOW, KEEP), (8.0, 6.0)
+)
+STUDIES = Size(
+    ("--duration", f"{STUDY_DURATION:g}", "--drop", f"{STUDY_DROP:g}"),
+    (WINDOW, KEEP),
+    (8.0, 6.0),
 )
 # CI: a 0.5 s span in windows of 0.3 s (0.2 s kept), current held over 20 ms, one smoothing
 # stage, the NLP not compiled (as tests/python/test_optimum.py).
@@ -77,14 +85,16 @@ class Run:
         ]
 
 
-def runs(seeds: Sequence[int] = SEEDS) -> list[Run]:
-    """Every road at every seed, then the studies at the first seed."""
+def runs(seeds: Sequence[int] = SEEDS, studies: bool = False) -> list[Run]:
+    """Every road at every seed, then (``studies``) the studies at the first seed."""
     nominal = [
         Run(f"v{v:g}_{'shock' if shock else 'random'}", v, shock, seed)
         for v in SPEEDS
         for shock in (False, True)
         for seed in seeds
     ]
+    if not studies:
+        return nominal
     first = [r for r in nominal if r.seed == seeds[0]]
     return (
         nominal
@@ -144,7 +154,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     p.add_argument("--dist", type=Path, default=Path("dist"))
     p.add_argument("--out", type=Path, required=True)
-    p.add_argument("--seeds", type=int, nargs="+", default=list(SEEDS))
+    p.add_argument("--seeds", type=int, nargs="+", help="default: 0 (--studies: 0 1)")
+    p.add_argument(
+        "--studies",
+        action="store_true",
+        help=f"{STUDY_DURATION:g} s roads, a second seed, W_k and long windows",
+    )
     p.add_argument("--roads", nargs="+", choices=ROADS, default=ROADS)
     p.add_argument("--quick", action="store_true", help="CI size (0.5 s per road)")
     p.add_argument("--jobs", type=int, default=2, help="runs at once")
@@ -152,8 +167,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     a = p.parse_args(argv)
     if a.jobs < 1:
         p.error("--jobs must be >= 1")
-    size = QUICK if a.quick else FULL
-    todo = [r for r in runs(a.seeds) if r.road in a.roads]
+    size = QUICK if a.quick else STUDIES if a.studies else FULL
+    seeds = a.seeds or (STUDY_SEEDS if a.studies else SEEDS)
+    todo = [r for r in runs(seeds, a.studies) if r.road in a.roads]
     index = a.out / "optimum.json"
     kept: list[dict] = []
     if a.only:
@@ -163,13 +179,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not index.is_file():
             p.error(f"--only updates {index}, which is missing")
         old = json.loads(index.read_text())
-        if old["quick"] != a.quick:
-            p.error(f"--only: {index} has quick = {old['quick']}, this run {a.quick}")
+        for key in ("quick", "studies"):
+            if old.get(key, False) != getattr(a, key):
+                p.error(
+                    f"--only: {index} has {key} = {old.get(key)}, this run the other"
+                )
         todo = [r for r in todo if r.name in a.only]
         kept = [r for r in old["runs"] if r["name"] not in a.only]
     a.out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    order = {r.name: k for k, r in enumerate(runs(a.seeds))}
+    order = {r.name: k for k, r in enumerate(runs(seeds, a.studies))}
     # Every planned run is in the index from the start ("pending" until it ends), and the index
     # is rewritten as each run ends: an interrupted matrix keeps what finished and names the rest.
     records = {r["name"]: r for r in kept}
@@ -178,6 +197,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     def write_index() -> None:
         record = {
             "quick": a.quick,
+            "studies": a.studies,
             "jobs": a.jobs,
             "wall_s": time.perf_counter() - start,  # of this invocation
             # Kept runs this matrix does not plan (other --seeds) go last.

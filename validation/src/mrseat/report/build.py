@@ -7,8 +7,10 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from .ceiling import ceiling_section
 from .damper import damper_section
 from .document import Doc
+from .engines import crosscheck_section
 from .honesty import honesty_section
 from .inputs import Inputs
 from .names import FIGURES_DIR, REPORT_HTML, REPORT_MD
@@ -25,10 +27,12 @@ SECTIONS = (
     table2_section,
     honesty_section,
     optimum_section,
+    ceiling_section,
     robustness_section,
     damper_section,
     figures_section,
     ssp_section,
+    crosscheck_section,
     runs_section,
 )
 
@@ -64,12 +68,15 @@ def write_report(
     ssp: str | Path = "validation/out/ssp",
     optimum: str | Path | None = None,
     paper_scale: str | Path | None = None,
+    crosscheck: str | Path | None = None,
+    ceiling: str | Path | None = None,
 ) -> tuple[Path, Path]:
     """Build the report and write ``report.md`` and ``report.html`` (and the figures)
     into ``out``; returns the two paths. ``robustness``: the robustness sweep's output;
     ``ssp``: `python -m mrseat.ssp_engines`' output; ``optimum``: `python -m
     mrseat.optimum.matrix`' output; ``paper_scale``: `python -m mrseat.table2_cluster`'
-    output at the paper's protocol."""
+    output at the paper's protocol; ``crosscheck``: `python -m mrseat.crosscheck`' output;
+    ``ceiling``: `python -m mrseat.optimum.ceiling_matrix`' output."""
     inp = Inputs(
         Path(models),
         Path(damper),
@@ -80,6 +87,8 @@ def write_report(
         Path(ssp),
         None if optimum is None else Path(optimum),
         None if paper_scale is None else Path(paper_scale),
+        None if crosscheck is None else Path(crosscheck),
+        None if ceiling is None else Path(ceiling),
     )
     md, page, _ = _write(inp)
     return md, page
@@ -134,6 +143,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         metavar="DIR",
         help="Table 2 at the paper's protocol (`python -m mrseat.table2_cluster`)",
     )
+    parser.add_argument(
+        "--crosscheck",
+        metavar="DIR",
+        help="importer cross-check output (`python -m mrseat.crosscheck`)",
+    )
+    parser.add_argument(
+        "--ceiling",
+        metavar="DIR",
+        help="causal ceiling output (`python -m mrseat.optimum.ceiling_matrix`)",
+    )
     args = parser.parse_args(argv)
     out = Path(args.out)
     if out.exists() and not out.is_dir():
@@ -148,6 +167,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         Path(args.ssp),
         None if args.optimum is None else Path(args.optimum),
         None if args.paper_scale is None else Path(args.paper_scale),
+        None if args.crosscheck is None else Path(args.crosscheck),
+        None if args.ceiling is None else Path(args.ceiling),
     )
     try:
         md, page, missing = _write(inp)

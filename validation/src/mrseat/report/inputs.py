@@ -24,6 +24,10 @@ class Inputs:
     ssp: Path = Path("validation/out/ssp")
     optimum: Path | None = None  # `python -m mrseat.optimum.matrix` output, if run
     paper_scale: Path | None = None  # `mrseat.table2_cluster` at the paper's protocol
+    crosscheck: Path | None = None  # `python -m mrseat.crosscheck` output, if run
+    ceiling: Path | None = (
+        None  # `python -m mrseat.optimum.ceiling_matrix` output, if run
+    )
     _cache: dict = field(default_factory=dict)
 
     def _load(self, key: str, fn: Callable[[], object]) -> object:

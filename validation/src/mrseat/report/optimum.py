@@ -41,18 +41,40 @@ def _runs(inp: Inputs) -> Runs:
     return Runs(index, by_study, failed)
 
 
-def _shares(doc: Doc, by_road: dict[str, list[dict]]) -> None:
-    """Every controller's gap share per road (mean over the seeds)."""
+def _shares(doc: Doc, by_road: dict[str, list[dict]], mode: str | None = None) -> None:
+    """Every controller's gap share per road (mean over the seeds), in sensing ``mode``
+    (``None``: the FMU's defaults, ideal sensing)."""
     roads = sorted(by_road)
-    names = list(next(iter(by_road.values()))[0]["gap_share"])
+
+    def shares(x: dict) -> dict[str, float]:
+        return x["gap_share"] if mode is None else x["sensing"][mode]["gap_share"]
+
+    names = list(shares(next(iter(by_road.values()))[0]))
     doc.table(
         ["controller (gap share)"] + roads,
         [
-            [n]
-            + [fmt(np.mean([x["gap_share"][n] for x in by_road[r]]), 2) for r in roads]
+            [n] + [fmt(np.mean([shares(x)[n] for x in by_road[r]]), 2) for r in roads]
             for n in names
         ],
     )
+
+
+def sensing_shares(doc: Doc, runs: Runs) -> None:
+    """The gap shares with realistic sensing (the master's sensor noise on)."""
+    by_road = runs.by_study.get("", {})
+    if not by_road:
+        raise Unavailable("no optimum run succeeded")
+    modes = list(next(iter(by_road.values()))[0]["sensing"])[1:]
+    for mode in modes:
+        doc.para(
+            f"Gap shares with sensing `{mode}`: the controller's estimates from the "
+            "realistic sensor set (accelerometers with noise and bias, a noisy stroke "
+            "sensor"
+            + (", the cab floor accelerometer" if "cab" in mode else "")
+            + "; the master's seeded noise, the filters told its variances) against the "
+            "same optimum and best constant current:"
+        )
+        _shares(doc, by_road, mode)
 
 
 def _smoothing(by_road: dict[str, list[dict]]) -> str:
@@ -234,5 +256,14 @@ def optimum_section(doc: Doc, inp: Inputs) -> None:
     except Unavailable as e:
         doc.unavailable(str(e))
         return
-    for fn in (gap_table, wk_table, window_study):
+    for fn in (gap_table, sensing_shares):
+        part(doc, inp, lambda d, _, fn=fn: fn(d, runs))
+    if not runs.index.get("studies"):
+        doc.para(
+            "The optimum's studies (a second road seed, the W_k-weighted objective on "
+            "every road, longer windows on the 2 m/s shock road, all at 20 s per road) are "
+            "not part of this run: `validation/run --studies` adds them."
+        )
+        return
+    for fn in (wk_table, window_study):
         part(doc, inp, lambda d, _, fn=fn: fn(d, runs))

@@ -252,16 +252,38 @@ def _order_text(t2: Mapping, score: str) -> str:
     return " < ".join(f"{t} {by[t]:.5f}" for t in _order(t2, score))
 
 
+def _first_runs(models: Path, t2: Mapping, n: int) -> dict:
+    """``t2`` restricted to its first ``n`` runs per trainer (their seeds are those of the
+    force-noise trainings' runs): the summaries' minima from ``<model>_runs.json``."""
+    if n > t2["plan"]["runs"]:
+        raise ValueError(f"the force-noise trainings ran {n} runs, the main one fewer")
+    summaries = []
+    for stem in ("anfis", "csa_anfis", "icsa_anfis"):
+        kept = [r for r in read_json(models / f"{stem}_runs.json") if r["run"] < n]
+        scores = kept[0]["scores"].keys()
+        summaries.append(
+            {
+                "trainer": kept[0]["trainer"],
+                "min": {k: min(r["scores"][k] for r in kept) for k in scores},
+            }
+        )
+    return {"plan": t2["plan"] | {"runs": n}, "summaries": summaries}
+
+
 def noise(doc: Doc, inp: Inputs) -> None:
     if not inp.noisy_models:
         raise Unavailable(
             "no training with force noise given (`--noisy-models DIR`, the output of "
             "`export train --force-noise FRACTION --out DIR`)"
         )
-    sets = [("0 %", inp.table2())]
-    for d in inp.noisy_models:
-        t2 = read_json(d / "table2.json")
-        sets.append((f"{100 * t2['plan']['force_noise']:g} %", t2))
+    noisy = [read_json(d / "table2.json") for d in inp.noisy_models]
+    runs = {t2["plan"]["runs"] for t2 in noisy}
+    if len(runs) != 1:
+        raise ValueError(
+            f"the force-noise trainings ran {sorted(runs)} runs: one budget"
+        )
+    sets = [("0 %", _first_runs(inp.models, inp.table2(), runs.pop()))]
+    sets += [(f"{100 * t2['plan']['force_noise']:g} %", t2) for t2 in noisy]
     rows = []
     for noise_text, t2 in sets:
         rows.append(
@@ -277,9 +299,9 @@ def noise(doc: Doc, inp: Inputs) -> None:
     doc.para(
         "Training with Gaussian measurement noise on the force (a fraction of its rms), "
         "scored on the noise-free records: the trainers ordered by their minimum current "
-        "RMSE [A] (best first). The noise-free row is `--models`; compare only rows of "
-        "one budget, and read an order change against the run-to-run spread of the "
-        "runs table below."
+        "RMSE [A] (best first). The noise-free row is the first runs of `--models` "
+        "(as many as the noisy trainings ran, from the same seeds, at the same budget); "
+        "read an order change against the run-to-run spread of the runs table below."
     )
     doc.table(["force noise", "budget", "order on training", "order on val. 2"], rows)
     doc.para(

@@ -39,8 +39,15 @@ def main_table(doc: Doc, inp: Inputs) -> None:
             for label, _, _ in sweep.control_rows(r)
         )
     )
+    # The paper's numbers by strategy, and by the row (its label) that runs it as the paper
+    # does (`Sweep.paper_control`): rows are keyed by their control, labels derived from it.
+    paper_values = {r: dict(zip(ADRC, paper_row(r) or ())) for r in roads}
     paper_of = {
-        r: dict(zip((sweep.label_of(s) for s in ADRC), paper_row(r) or ()))
+        r: {
+            sweep.control_label(c): paper_values[r][s]
+            for s in paper_values[r]
+            if (c := sweep.paper_control(r, s)) is not None
+        }
         for r in roads
     }
     cells: dict[str, dict[Road, str]] = {label: {} for label in order}
@@ -72,7 +79,7 @@ def main_table(doc: Doc, inp: Inputs) -> None:
     for s in ADRC:
         row = [sweep.label_of(s)]
         for r in roads:
-            m, p = sweep.strategy(r, s), paper_of[r].get(sweep.label_of(s))
+            m, p = sweep.strategy(r, s), paper_values[r].get(s)
             ok = m is not None and p is not None
             row.append(pct(100 * (m["rms_driver_acc"].mean - p) / p) if ok else "—")
         diffs.append(row)

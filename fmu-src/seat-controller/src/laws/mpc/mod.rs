@@ -30,13 +30,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::choice::{Choice, choice};
 use crate::error::ControllerError;
-use crate::law::{Decision, Law, Memory, Situation};
+use crate::law::{Decision, Fallback, Law, Memory, Situation};
 use crate::laws::adrc::Inverse;
 use crate::laws::on_off::{Motion, OnOff};
 use crate::params::{ControllerParams, Kind, Paper, Param, Sensors};
 use estimator::{Estimate, Measurement, first_guess};
 use model::{CAB_VELOCITY, DRIVER_VELOCITY, M6, PlantModel, SEAT_VELOCITY, STROKE, V6};
-use qp::{BoxQp, Settings};
+use qp::{BoxQp, QpFailure, Settings};
 
 choice! {
     /// How the MPC's force becomes a current.
@@ -496,8 +496,8 @@ impl Mpc {
         }
     }
 
-    /// The force for the coming interval, or `None` when the estimate or the QP failed.
-    fn optimal_force(&mut self, s: &Situation, s0: &V6, previous: f64) -> Option<f64> {
+    /// The force for the coming interval, or why the QP failed.
+    fn optimal_force(&mut self, s: &Situation, s0: &V6, previous: f64) -> Result<f64, Fallback> {
         let n = self.horizon.n;
         let r_rate = s.params.mpc.r_rate;
         for j in 0..n {
@@ -529,9 +529,17 @@ impl Mpc {
                     &mut self.plan,
                     settings,
                 )
-                .ok()?;
+                .map_err(|e| match e {
+                    QpFailure::IterationCap => Fallback::IterationCap,
+                    QpFailure::Numerical => Fallback::Numerical,
+                    QpFailure::Infeasible => Fallback::Infeasible,
+                })?;
         }
-        self.plan[0].is_finite().then_some(self.plan[0])
+        if self.plan[0].is_finite() {
+            Ok(self.plan[0])
+        } else {
+            Err(Fallback::Numerical)
+        }
     }
 }
 
@@ -572,13 +580,15 @@ impl Law for Mpc {
         }
         let s0 = V6::from_column_slice(&mem[S..S + 6]);
         self.plan.copy_from_slice(&mem[PLAN..PLAN + self.horizon.n]);
-        let force = if s0.iter().all(|v| v.is_finite()) {
+        // The estimate: its state and its covariance.
+        let estimated = mem[S..APPLIED].iter().all(|v| v.is_finite());
+        let force = if estimated {
             self.optimal_force(s, &s0, previous)
         } else {
-            None
+            Err(Fallback::NonFiniteEstimate)
         };
         let decision = match force {
-            Some(f) => {
+            Ok(f) => {
                 let current = if f <= self.lo[0] || f >= self.hi[0] {
                     // A bound of the band: its current.
                     let (off, on) = (s.force_at(0.0), s.force_at(p.i_max));
@@ -594,15 +604,15 @@ impl Law for Mpc {
                 Decision {
                     current,
                     demand: f,
-                    fallback: false,
+                    fallback: None,
                 }
             }
-            None => {
+            Err(cause) => {
                 // A failed estimate or QP: sh_add on the same estimates, and a fresh plan next time.
                 mem[PLAN..PLAN + self.horizon.n]
                     .iter_mut()
                     .for_each(|u| *u = 0.0);
-                if !s0.iter().all(|v| v.is_finite()) {
+                if !estimated {
                     let (g, prior) = first_guess(s.stroke, s.seat[1], s.stroke_velocity);
                     mem[S..S + 6].copy_from_slice(g.as_slice());
                     for i in 0..6 {
@@ -612,7 +622,7 @@ impl Law for Mpc {
                     }
                 }
                 Decision {
-                    fallback: true,
+                    fallback: Some(cause),
                     ..s.on_off(self.fallback.on(&Motion::of(s)))
                 }
             }
