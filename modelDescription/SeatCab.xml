@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeatCab" guid="{338b1496-fe9f-9dea-f25e-8bf5bbfac698}" description="3-DOF driver-seat-cab plant of Eq. 1 / Table 3 of Yang et al., exact over each step, road as input or from a seeded ISO 8608 generator" author="mr-seat-fmu developers" version="1.0.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeatCab" guid="{9986be96-a85c-e1fb-1235-4cde9b6925dc}" description="3-DOF driver-seat-cab plant of Eq. 1 / Table 3 of Yang et al., exact over each step, road as input or from a seeded ISO 8608 generator" author="mr-seat-fmu developers" version="1.0.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeatCab" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -141,7 +141,7 @@
       <Enumeration declaredType="RoadClass" start="4"/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="road_seed" valueReference="1" description="Generator: seed of the random phases (NumPy's default_rng(seed): the road of validation/mrseat/roads.py, harmonic method)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="road_seed" valueReference="1" description="Generator: seed of the random phases (NumPy's default_rng(seed): the road of validation/src/mrseat/roads.py, harmonic method)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="0" min="0" max="2147483647"/>
     </ScalarVariable>
     <!-- 28 -->

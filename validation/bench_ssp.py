@@ -1,4 +1,4 @@
-"""Wall time of `dist/SeatSuspension.ssp` under fmpy and libcosim beside our fmpy master on the
+"""Wall time of `dist/SeatSuspension.ssp` under fmpy, libcosim and Ecos beside our fmpy master on the
 nominal scenario (60 s at 1 ms by default), with each engine's rms driver acceleration against
 the master's (the Table 4 pipeline).
 

@@ -1,4 +1,4 @@
-//! `export closed-loop`: the inverse models on what the closed loop really asks (issue 10 item 3c).
+//! `export closed-loop`: the inverse models on what the closed loop really asks.
 //! The run table of an `adrc_exact` co-simulation gives, per communication step, the stroke, its
 //! velocity, the force the controller asked for and the current the exact inverse of the damper
 //! model commanded for it. Each model predicts that current from `(x(k), ẋ(k), F_demand(k), I(k−1))`

@@ -58,6 +58,15 @@ fn bindgen_includes() -> String {
         .join(" ")
 }
 
+/// Where cargo puts its build output: `CARGO_TARGET_DIR` when set (relative to the root), else
+/// `<root>/target`.
+fn target_dir(root: &Path) -> std::path::PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) if !d.is_empty() => root.join(d),
+        _ => root.join("target"),
+    }
+}
+
 pub fn build(root: &Path) -> Result<Library> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let (mut cmd, dir, how) = match zigbuild(root) {
@@ -77,7 +86,7 @@ pub fn build(root: &Path) -> Result<Library> {
             }
             (
                 cmd,
-                root.join("target").join(TARGET).join(PROFILE),
+                target_dir(root).join(TARGET).join(PROFILE),
                 format!(
                     "cargo-zigbuild, glibc {GLIBC_BASELINE} baseline ({})",
                     zig.display()
@@ -89,7 +98,7 @@ pub fn build(root: &Path) -> Result<Library> {
             cmd.arg("build");
             (
                 cmd,
-                root.join("target").join(PROFILE),
+                target_dir(root).join(PROFILE),
                 "cargo build against the host glibc (cargo-zigbuild not found: run scripts/setup-env)".to_string(),
             )
         }

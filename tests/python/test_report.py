@@ -317,17 +317,15 @@ def test_every_strategy_of_the_fmu_has_a_label_and_a_colour(source, controller_d
     cat = catalogue.read_catalogue(path)
     for item in cat.strategies:
         assert item.label, f"{path}: strategy {item.name} has no description (label)"
-        assert item.name in figures.COLOURS, f"no colour for strategy {item.name}"
+        assert figures.colour(item.name).startswith("#"), item.name
     for name in names.NAMED:
         cat.strategy(name)
 
 
-def test_a_strategy_without_a_colour_fails_the_report(tmp_path, monkeypatch):
-    monkeypatch.delitem(figures.COLOURS, "skyhook")
-    d = tmp_path / "sweep"
-    _write_sweep(d)
-    with pytest.raises(KeyError, match="skyhook"):
-        build.write_report(tmp_path / "m", tmp_path / "d", d, tmp_path / "out")
+def test_a_strategy_without_a_fixed_colour_gets_a_stable_palette_colour():
+    assert figures.colour("skyhook") == figures.COLOURS["skyhook"]
+    new = figures.colour("a_new_strategy")
+    assert new in figures.PALETTE and figures.colour("a_new_strategy") == new
 
 
 def test_stats_text_and_pairing():

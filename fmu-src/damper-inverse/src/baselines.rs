@@ -1,4 +1,4 @@
-//! Baselines every inverse model must beat (docs/deviations.md, issue 10 item 3), scored by the Table 2
+//! Baselines every inverse model must beat (docs/deviations.md), scored by the Table 2
 //! protocol: the predictor that repeats `I(k−1)`, and a linear least-squares model on the same four
 //! inputs `(x(k), ẋ(k), F(k), I(k−1))` fitted on the training rows. Also the measurement noise on
 //! the training force.

@@ -86,7 +86,7 @@ fmi2_slave::variable_table! {
         .fixed_parameter()
         .start_integer(4),
     ROAD_SEED: i32 = integer("road_seed")
-        .describe("Generator: seed of the random phases (NumPy's default_rng(seed): the road of validation/mrseat/roads.py, harmonic method)")
+        .describe("Generator: seed of the random phases (NumPy's default_rng(seed): the road of validation/src/mrseat/roads.py, harmonic method)")
         .fixed_parameter()
         .start_integer(0)
         .range_integer(0, i32::MAX),

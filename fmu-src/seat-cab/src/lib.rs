@@ -1,7 +1,7 @@
 //! The driver–seat–cab plant of the paper (Eq. 1, Table 3): driver body `z_b`, seat `z_s` and cab
 //! floor `z_c` on the road (base) `z_0`, the MR damper force between seat and cab as an input.
 //! [`Plant`] advances it exactly over a communication step for a held force and a road linear over
-//! the step; [`Road`] is a seeded ISO 8608 road (the harmonic synthesis of `validation/mrseat/roads.py`,
+//! the step; [`Road`] is a seeded ISO 8608 road (the harmonic synthesis of `validation/src/mrseat/roads.py`,
 //! same numbers for the same seed).
 
 mod fft;

@@ -1,6 +1,6 @@
 //! NumPy's default bit generator, bit for bit: `numpy.random.default_rng(seed)` is PCG64 (XSL-RR
 //! 128/64) seeded through `SeedSequence(seed)`; `uniform` draws `(next_u64 >> 11) · 2⁻⁵³`. The road
-//! generator uses it so that a seed gives the same road here as in `validation/mrseat/roads.py`,
+//! generator uses it so that a seed gives the same road here as in `validation/src/mrseat/roads.py`,
 //! and the sensor noise of the native master the same stream as `mrseat.sensors`
 //! (`default_rng([seed, key])`, [`Pcg64::from_words`]).
 

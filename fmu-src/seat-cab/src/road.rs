@@ -196,7 +196,7 @@ mod tests {
 
     /// Class D, 0.011–10 1/m: rms √(G_d(n_0) n_0² (1/n_min − 1/n_max)) = 30.5 mm for the infinite road;
     /// a 20 m stretch of it holds a fraction of the lowest waves, so only the order is checked here
-    /// (the exact numbers are checked against validation/mrseat/roads.py in tests/python).
+    /// (the exact numbers are checked against validation/src/mrseat/roads.py in tests/python).
     #[test]
     fn class_d_has_the_expected_scale() {
         let road = Road::generate(&spec()).unwrap();

@@ -7,6 +7,7 @@ control so that a strategy looks the same in every figure.
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,8 +20,8 @@ from matplotlib.ticker import FuncFormatter
 DPI = 110
 BEST_PASSIVE = "best_passive"  # the colour key of the best constant current
 #: Colour per strategy (its item name in the FMU's `strategy` enumeration), the best passive
-#: current and trainer (model file stem), shared by every figure; a strategy without a colour
-#: is an error (a test checks the FMU's strategies against this table).
+#: current and trainer (model file stem), shared by every figure; a key without one gets a
+#: stable colour of `PALETTE` (`colour`), so a new strategy needs no change here.
 COLOURS = {
     "passive_soft": "#7f7f7f",
     "passive_constant": "#bcbd22",
@@ -38,6 +39,20 @@ COLOURS = {
     "csa_anfis": "#ff7f0e",
     "icsa_anfis": "#2ca02c",
 }
+
+
+#: Colours for keys without a fixed one (matplotlib's tab20, darker half first).
+PALETTE = (
+    "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173",
+    "#3182bd", "#31a354", "#756bb1", "#636363", "#e6550d",
+)  # fmt: skip
+
+
+def colour(key: str) -> str:
+    """The key's fixed colour, else one of `PALETTE` chosen by a stable hash of the key."""
+    if key in COLOURS:
+        return COLOURS[key]
+    return PALETTE[zlib.crc32(key.encode()) % len(PALETTE)]
 
 
 def shared_legend(fig: Figure, axes: Sequence, fontsize: float = 7.0) -> None:
@@ -128,7 +143,7 @@ def convergence(curves: Sequence[Curve], path: str | Path) -> Path:
             c.best_rmse,
             where="post",
             label=f"{c.label} (final {c.best_rmse[-1]:.5f} A)",
-            color=COLOURS[c.key],
+            color=colour(c.key),
         )
     ax.set_yscale("log")
     plain = FuncFormatter(lambda y, _: f"{y:.4g}")
@@ -212,7 +227,7 @@ def time_series(
         mask = (
             slice(None) if window is None else (tr.t >= window[0]) & (tr.t <= window[1])
         )
-        c = COLOURS[tr.key]
+        c = colour(tr.key)
         acc.plot(
             tr.t[mask],
             tr.driver_acceleration[mask],
@@ -281,7 +296,7 @@ def rms_bars(groups: Sequence[tuple[str, Sequence[Bar]]], path: str | Path) -> P
             yerr=[lows, highs],
             capsize=2,
             label=label,
-            color=COLOURS[keys[label]],
+            color=colour(keys[label]),
         )
     ax.set_xticks(range(len(groups)), [name for name, _ in groups])
     ax.set_ylabel("rms driver acceleration [m/s²]")
@@ -329,7 +344,7 @@ def comfort_travel(
                 1e3 * p.stroke,
                 p.acceleration,
                 "D",
-                color=COLOURS[p.key],
+                color=colour(p.key),
                 label=p.label,
             )
         ax.set_title(title, fontsize=9)
@@ -364,7 +379,7 @@ def against_mass(
                 c.masses,
                 c.acceleration,
                 "--s" if dashed else "-o",
-                color=COLOURS[c.key],
+                color=colour(c.key),
                 ms=4,
                 label=c.label,
             )

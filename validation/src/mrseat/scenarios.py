@@ -569,7 +569,7 @@ def default_matrix(
     return runs + passive_sweep(currents, **budget)
 
 
-# Robustness matrix (docs/equations.md, issue 10 item 2): what a seat must survive.
+# Robustness matrix (docs/equations.md): what a seat must survive.
 ROBUST_MASSES = (55.0, 80.0, 110.0)  # kg, driver m_b
 ROBUST_CLASSES = ("C", "D", "E")
 ROBUST_SPEEDS = (0.5, 1.0, 2.0, 3.0)  # m/s

@@ -20,7 +20,7 @@ use crate::choice::choice;
 use crate::laws::mpc::MpcParams;
 use crate::strategy::Strategy;
 
-pub(crate) use rows::same;
+pub(crate) use rows::{real, same};
 pub use rows::{Kind, Paper, Param, ROWS, row};
 
 choice! {

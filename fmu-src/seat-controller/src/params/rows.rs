@@ -216,7 +216,8 @@ pub fn row(name: &str) -> Option<&'static Param> {
 pub static ROWS: std::sync::LazyLock<Vec<Param>> =
     std::sync::LazyLock::new(|| [GENERAL, crate::laws::mpc::ROWS].concat());
 
-const fn real(
+/// A Real parameter's row, as written under every preset (`.paper(…)` says otherwise).
+pub(crate) const fn real(
     name: &'static str,
     unit: &'static str,
     min: Option<f64>,

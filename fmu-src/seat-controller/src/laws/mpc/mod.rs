@@ -33,7 +33,7 @@ use crate::error::ControllerError;
 use crate::law::{Decision, Fallback, Law, Memory, Situation};
 use crate::laws::adrc::Inverse;
 use crate::laws::on_off::{Motion, OnOff};
-use crate::params::{ControllerParams, Kind, Paper, Param, Sensors};
+use crate::params::{ControllerParams, Kind, Paper, Param, Sensors, real};
 use estimator::{Estimate, Measurement, first_guess};
 use model::{CAB_VELOCITY, DRIVER_VELOCITY, M6, PlantModel, SEAT_VELOCITY, STROKE, V6};
 use qp::{BoxQp, QpFailure, Settings};
@@ -99,105 +99,84 @@ impl MpcParams {
 /// The longest horizon in intervals (the memory holds the plan).
 pub(crate) const MAX_INTERVALS: usize = 100;
 
-const fn row(
-    name: &'static str,
-    unit: &'static str,
-    min: f64,
-    description: &'static str,
-    get: fn(&ControllerParams) -> f64,
-    set: fn(&mut ControllerParams, f64),
-) -> Param {
-    Param {
-        name,
-        kind: Kind::Real,
-        unit,
-        min: Some(min),
-        max: None,
-        paper: Paper::AsWritten,
-        description,
-        get,
-        set,
-    }
-}
-
 /// The MPC's parameters.
 pub(crate) const ROWS: &[Param] = &[
-    row(
+    real(
         "mpc_horizon",
         "s",
-        1e-3,
+        Some(1e-3),
         "MPC: prediction horizon (at most 100 intervals)",
         |p| p.mpc.horizon,
         |p, v| p.mpc.horizon = v,
     ),
-    row(
+    real(
         "mpc_interval",
         "s",
-        1e-4,
+        Some(1e-4),
         "MPC: interval over which each predicted force is held",
         |p| p.mpc.interval,
         |p, v| p.mpc.interval = v,
     ),
-    row(
+    real(
         "mpc_q_stroke",
         "1/s4",
-        0.0,
+        Some(0.0),
         "MPC: weight of the stroke x^2 against the driver acceleration^2",
         |p| p.mpc.q_stroke,
         |p, v| p.mpc.q_stroke = v,
     ),
-    row(
+    real(
         "mpc_r_force",
         "1/kg2",
-        1e-15,
+        Some(1e-15),
         "MPC: weight of the force F^2 against the driver acceleration^2",
         |p| p.mpc.r_force,
         |p, v| p.mpc.r_force = v,
     ),
-    row(
+    real(
         "mpc_r_rate",
         "1/kg2",
-        0.0,
+        Some(0.0),
         "MPC: weight of the change of force between intervals (dF)^2 against the driver acceleration^2",
         |p| p.mpc.r_rate,
         |p, v| p.mpc.r_rate = v,
     ),
-    row(
+    real(
         "mpc_road_intensity",
         "m2/s",
-        1e-12,
+        Some(1e-12),
         "MPC's Kalman filter: intensity of the white road velocity (ISO 8608 class D at 1 m/s: about 2e-4)",
         |p| p.mpc.road_intensity,
         |p, v| p.mpc.road_intensity = v,
     ),
-    row(
+    real(
         "mpc_force_intensity",
         "N2.s",
-        0.0,
+        Some(0.0),
         "MPC's Kalman filter: intensity of the white error of the damper force it assumes",
         |p| p.mpc.force_intensity,
         |p, v| p.mpc.force_intensity = v,
     ),
-    row(
+    real(
         "mpc_r_acceleration",
         "m2/s4",
-        1e-12,
+        Some(1e-12),
         "MPC's Kalman filter: least variance of a measured acceleration (r_a is added)",
         |p| p.mpc.r_acceleration,
         |p, v| p.mpc.r_acceleration = v,
     ),
-    row(
+    real(
         "mpc_r_velocity",
         "m2/s2",
-        1e-16,
+        Some(1e-16),
         "MPC's Kalman filter: least variance of a measured velocity (r_v is added)",
         |p| p.mpc.r_velocity,
         |p, v| p.mpc.r_velocity = v,
     ),
-    row(
+    real(
         "mpc_r_stroke",
         "m2",
-        1e-16,
+        Some(1e-16),
         "MPC's Kalman filter: least variance of the measured stroke (r_stroke is added with realistic sensors)",
         |p| p.mpc.r_stroke,
         |p, v| p.mpc.r_stroke = v,
