@@ -20,7 +20,7 @@ def quick_preset(tmp_path_factory, dist_dir):
 def test_every_mode_holds_the_same_tuned_parameters(quick_preset):
     preset, _ = quick_preset
     assert list(preset["values"]) == list(presets.MODES)
-    names = {p.split("=")[0] for s in presets.TUNED for p in s.params}
+    names = {p.split("=")[0] for s in presets.TUNED for p in (*s.params, *s.fixed)}
     for mode, values in preset["values"].items():
         assert set(values) == names, mode
     assert preset["default_strategy"] in {s.name for s in presets.TUNED}
@@ -43,14 +43,22 @@ def test_realistic_modes_tune_with_noise_and_the_provenance_names_no_machine_pat
             continue
         noisy = not key.startswith("ideal/")
         assert (run["scenario"]["noise"] is not None) == noisy, key
-        text = json.dumps(run)
+        text = json.dumps(run).replace(str(work), "WORK")  # the test's own --out
         assert "dist/SeatController.fmu" in text
-        assert "/tmp" not in text and str(presets.ROOT) not in text.replace(
-            str(work), ""
-        ), key
+        assert "/tmp" not in text and str(presets.ROOT) not in text, key
 
 
-def test_a_parameter_tuned_by_two_strategies_is_an_error():
+def test_the_settings_a_strategy_was_tuned_under_are_in_the_preset(quick_preset):
+    preset, _ = quick_preset
+    for values in preset["values"].values():
+        assert values["reference"] == 1.0  # washout (the ADRC is tuned with it)
+        assert values["saturation_aware"] == 1.0
+
+
+def test_a_parameter_tuned_by_two_strategies_is_an_error(dist_dir):
+    from mrseat import catalogue, interface
+
+    cat = catalogue.read_catalogue(dist_dir / interface.CONTROLLER_FILE)
     run = {"tuned": {"I_max": 2.9}, "held_out": {"mean": 0.5}}
     with pytest.raises(ValueError, match="I_max is tuned by two strategies"):
-        presets.compose({"ideal": {"a": run, "b": run}})
+        presets.compose({"ideal": {"a": run, "b": run}}, cat)

@@ -374,27 +374,45 @@ def test_table4_has_the_papers_numbers_beside_ours(built):
 
 def test_reductions_computed_on_a_hand_example(built):
     md = built["md"]
-    (row,) = [r for r in _rows(md, "1 m/s random") if len(r) == 9]
+    (row,) = [
+        r for r in _rows(md, "1 m/s random") if len(r) == 9 and r[1].endswith("%")
+    ]
     # ICSA 0.40 vs CSA 0.45: (0.45 − 0.40) / 0.45 = 11.1 %; per seed 10.0 and 12.0 %.
     assert row[1:5] == ["+11.1 %", "+10.0 to +12.0 %", "13.35 %", "13.99 %"]
     # ICSA 0.40 vs ANFIS 0.55: 27.3 %; per seed (0.5 − 0.36)/0.5 = 28 %, 26.7 %.
     assert row[5:9] == ["+27.3 %", "+26.7 to +28.0 %", "25.5 %", "25.48 %"]
     # Against skyhook (0.30, 0.34) and the best constant current, 1 A (0.45, 0.55); 0 A:
     # 0.90, 2 A: 0.60. ICSA (0.36, 0.44): +25 % and -20 %; exact (0.40, 0.44).
-    rows = {r[1]: r for r in _rows(md, "1 m/s random") if len(r) == 7}
+    # The sweep of this fixture has no sh_add run: its columns are dashes.
+    rows = {
+        r[1]: r
+        for r in _rows(md, "1 m/s random")
+        if len(r) == 9 and not r[1].endswith("%")
+    }
     assert rows["ICSA-ANFIS-ADRC"][3:] == [
         "+25.0 %",
         "0/2 seeds below",
+        "—",
+        "—",
         "-20.0 %",
         "2/2 seeds below",
     ]
     assert rows["ADRC + exact inverse"][3:] == [
         "+31.3 %",  # (0.42 − 0.32) / 0.32 = 31.25 %
         "0/2 seeds below",
+        "—",
+        "—",
         "-16.0 %",
         "2/2 seeds below",
     ]
-    assert rows["skyhook on-off"][3:] == ["—", "—", "-36.0 %", "2/2 seeds below"]
+    assert rows["skyhook on-off"][3:] == [
+        "—",
+        "—",
+        "—",
+        "—",
+        "-36.0 %",
+        "2/2 seeds below",
+    ]
 
 
 def test_per_road_table_lists_every_control_and_metric(built):

@@ -25,7 +25,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import sensors
+from . import catalogue, interface, sensors
 
 ROOT = Path(__file__).resolve().parents[3]
 STEP = 1e-3  # s, the tuner's communication step
@@ -126,16 +126,31 @@ def tune_command(
     return cmd
 
 
-def compose(runs: dict[str, dict[str, dict]]) -> dict:
-    """The preset from the tuner outputs ``runs[mode][strategy]``."""
+def setting_value(cat: catalogue.Catalogue, setting: str) -> tuple[str, float]:
+    """``name=value`` as the preset's number: an enumeration item's code, a Boolean 0/1."""
+    name, text = setting.split("=", 1)
+    p = cat.parameter(name)
+    if p.type == "Enumeration":
+        return name, float(p.item(text).value)
+    if p.type == "Boolean":
+        return name, {"true": 1.0, "false": 0.0}[text]
+    return name, float(text)
+
+
+def compose(runs: dict[str, dict[str, dict]], cat: catalogue.Catalogue) -> dict:
+    """The preset from the tuner outputs ``runs[mode][strategy]``: the tuned values and the
+    settings each strategy was tuned under (`Strategy.fixed`), which the preset must set too."""
+    fixed = {s.name: s.fixed for s in TUNED}
     values = {}
     for mode, by_strategy in runs.items():
         values[mode] = {}
         for name, run in by_strategy.items():
-            for k, v in run["tuned"].items():
+            tuned = [(k, float(v)) for k, v in run["tuned"].items()]
+            tuned += [setting_value(cat, f) for f in fixed.get(name, ())]
+            for k, v in tuned:
                 if k in values[mode]:
                     raise ValueError(f"{k} is tuned by two strategies")
-                values[mode][k] = float(v)
+                values[mode][k] = v
     held = {n: r["held_out"]["mean"] for n, r in runs["ideal"].items()}
     best = min(held, key=held.get)
     ranking = ", ".join(
@@ -169,7 +184,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--work", type=Path, default=Path("validation/out/presets"))
     p.add_argument("--tune", type=Path, default=Path("target/release/tune"))
     p.add_argument("--quick", action="store_true")
+    p.add_argument(
+        "--compose-only",
+        action="store_true",
+        help="compose the preset from the tuner outputs already in --work",
+    )
     a = p.parse_args(argv)
+    cat = catalogue.read_catalogue(ROOT / "dist" / interface.CONTROLLER_FILE)
     (ROOT / a.work).mkdir(parents=True, exist_ok=True)
     runs: dict[str, dict[str, dict]] = {}
     for mode in MODES:
@@ -177,13 +198,15 @@ def main(argv: list[str] | None = None) -> int:
         shared: tuple[str, ...] = ()
         for strategy in TUNED:
             out = a.work / f"{mode}_{strategy.name}.json"  # relative to ROOT
-            print(f"== tune {strategy.name} ({mode} sensing)", flush=True)
+            if not a.compose_only:
+                print(f"== tune {strategy.name} ({mode} sensing)", flush=True)
             cmd = tune_command(a.tune, strategy, mode, out, a.quick, shared)
-            subprocess.run(cmd, check=True, cwd=ROOT)
+            if not a.compose_only:
+                subprocess.run(cmd, check=True, cwd=ROOT)
             runs[mode][strategy.name] = json.loads((ROOT / out).read_text())
             if strategy is TUNED[0]:
                 shared = (f"I_max={runs[mode][strategy.name]['tuned']['I_max']!r}",)
-    preset = compose(runs)
+    preset = compose(runs, cat)
     (ROOT / a.out).write_text(json.dumps(preset, indent=1) + "\n")
     print(f"wrote {a.out}: default strategy {preset['default_strategy']}")
     return 0

@@ -8,8 +8,9 @@ from __future__ import annotations
 ANFIS, CSA, ICSA = "adrc_anfis", "adrc_csa_anfis", "adrc_icsa_anfis"
 ADRC = (ANFIS, CSA, ICSA)  # the paper's Table 4 columns, in its order
 EXACT, SKYHOOK = "adrc_exact", "skyhook"
+SH_ADD = "sh_add"  # the best anchor law: the baseline a model-based law must beat
 PASSIVE = ("passive_soft", "passive_constant")  # listed before the best passive current
-NAMED = (*PASSIVE, SKYHOOK, *ADRC, EXACT)
+NAMED = (*PASSIVE, SKYHOOK, SH_ADD, *ADRC, EXACT)
 #: The controller settings (enumeration item names) under which a run is the paper's method;
 #: a run that sets no other parameter and has no sensor noise is compared with the paper.
 PAPER_SETTINGS = {"preset": "paper", "sensors": "ideal"}

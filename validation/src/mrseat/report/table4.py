@@ -18,6 +18,7 @@ from .names import (
     CSA,
     ICSA,
     PASSIVE,
+    SH_ADD,
     SKYHOOK,
 )
 from .paper import PAPER, paper_key, paper_row
@@ -156,22 +157,23 @@ def against_baselines(doc: Doc, inp: Inputs) -> None:
             if c.strategy in PASSIVE:
                 continue
             acc = sweep.runs[road][c]["rms_driver_acc"]
-            sky = sweep.runs[road].get(dataclasses.replace(c, strategy=SKYHOOK))
-            sky = sky or sweep.strategy(road, SKYHOOK)
             row = [sweep.label(road), sweep.control_label(c), acc.text(minmax=False)]
-            row += (
-                _versus(sky["rms_driver_acc"], acc)
-                if sky and c.strategy != SKYHOOK
-                else ("—", "—")
-            )
+            for anchor in (SKYHOOK, SH_ADD):
+                same = sweep.runs[road].get(dataclasses.replace(c, strategy=anchor))
+                base = same or sweep.strategy(road, anchor)
+                row += (
+                    _versus(base["rms_driver_acc"], acc)
+                    if base and c.strategy != anchor
+                    else ("—", "—")
+                )
             row += _versus(bp[1]["rms_driver_acc"], acc) if bp else ("—", "—")
             rows.append(row)
     if not rows:
         raise Unavailable("the sweep has no controller runs")
     doc.para(
-        "Each controller against skyhook on-off (with the same parameters, sensors and "
-        "noise where the sweep ran that skyhook, else its default) and against the best "
-        "constant current of the road: mean difference of the rms driver acceleration in "
+        "Each controller against skyhook on-off and the mixed skyhook-ADD law (each with "
+        "the same parameters, sensors and noise where the sweep ran it, else the paper's "
+        "reading) and against the best constant current of the road: mean difference of the rms driver acceleration in "
         "% of the baseline (negative: better), and on how many paired road seeds the "
         "controller is below the baseline."
     )
@@ -181,6 +183,8 @@ def against_baselines(doc: Doc, inp: Inputs) -> None:
             "control",
             "rms driver [m/s²]",
             "vs skyhook",
+            "paired seeds",
+            "vs sh_add",
             "paired seeds",
             "vs best constant current",
             "paired seeds",
