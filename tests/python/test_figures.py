@@ -64,3 +64,22 @@ def test_a_legend_over_the_data_is_refused(tmp_path):
     assert any("covers" in p or "past" in p for p in figures.legend_problems(fig))
     with pytest.raises(ValueError, match="legend"):
         figures._save(fig, tmp_path / "bad.png")
+
+
+def test_labels_as_long_as_the_reports_fit(tmp_path):
+    long = [
+        f"{k} (preset = tuned, sensors = realistic, r_a = 0.0002705, r_stroke = 1e-10, "
+        "cab_accelerometer = true, sensor noise (seed 3))"
+        for k in KEYS
+    ]
+    bars = [
+        (
+            f"road {r}",
+            [
+                figures.Bar(label, key, 0.5, 0.45, 0.55)
+                for label, key in zip(long, KEYS, strict=True)
+            ],
+        )
+        for r in range(4)
+    ]
+    assert figures.rms_bars(bars, tmp_path / "b.png").is_file()

@@ -93,7 +93,9 @@ def test_the_ceiling_section_gives_each_runs_share_and_the_audit(tmp_path):
     ceiling_section(doc, _inputs(tmp_path, ceiling=_ceiling(tmp_path, [])))
     md = doc.markdown()
     assert "| v1_random | 50 | 0.3 | 0.4100 | 0.52 | 3 / 800 |" in md
-    assert "at most 1.2 % above IPOPT's" in md
+    assert (
+        "over 2 audited decisions the fast solver's cost is at most 1.2 % above" in md
+    )
     assert "| v1_random | MPC |  |  | not run |  |" in md  # no optimum given
     assert doc.missing == []
 

@@ -7,6 +7,7 @@ control so that a strategy looks the same in every figure.
 
 from __future__ import annotations
 
+import textwrap
 import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -56,27 +57,32 @@ def colour(key: str) -> str:
 
 
 def shared_legend(fig: Figure, axes: Sequence, fontsize: float = 7.0) -> None:
-    """One legend for all ``axes`` (each label once), below the panels and outside them: a
-    legend per panel covers the data and squeezes the panels when the labels are many."""
+    """One legend for all ``axes`` (each label once, long ones wrapped), below the panels and
+    outside them: a legend per panel covers the data and squeezes the panels when the labels
+    are many. As many columns as fit the figure's width, measured."""
     handles: dict[str, object] = {}
     for ax in axes:
         for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
-            handles.setdefault(label, h)
-    if handles:
-        width, height = fig.get_size_inches()
-        longest = max(len(label) for label in handles)
-        # About 0.075 in per character at 7 pt, 1 in of marker and padding per column.
-        per_column = 0.075 * longest * fontsize / 7.0 + 1.0
-        columns = max(1, min(len(handles), int(width / per_column)))
-        rows = -(-len(handles) // columns)
-        fig.set_size_inches(width, height + 0.2 * rows * fontsize / 7.0)
-        fig.legend(
+            handles.setdefault(textwrap.fill(label, 60), h)
+    if not handles:
+        return
+    width, height = fig.get_size_inches()
+    canvas = FigureCanvasAgg(fig)
+    for columns in range(min(len(handles), 6), 0, -1):
+        legend = fig.legend(
             list(handles.values()),
             list(handles),
             loc="outside lower center",
             ncol=columns,
             fontsize=fontsize,
         )
+        canvas.draw()
+        box = legend.get_window_extent(canvas.get_renderer())
+        if box.width <= 0.98 * fig.bbox.width or columns == 1:
+            break
+        legend.remove()
+    # Room for the legend below the panels.
+    fig.set_size_inches(width, height + box.height / fig.dpi)
 
 
 def legend_problems(fig: Figure) -> list[str]:

@@ -4,6 +4,8 @@ share of the receding-horizon optimum with the true state and model against the 
 
 from __future__ import annotations
 
+import numpy as np
+
 from .document import Doc, fmt
 from .inputs import Inputs
 from .reading import Unavailable, read_json
@@ -61,10 +63,10 @@ def ceiling_section(doc: Doc, inp: Inputs) -> None:
         + (" (**CI size**)." if c["quick"] else "")
     )
     mpc = _mpc_shares(inp, c["seed"])
-    rows, worst_audit = [], 0.0
+    rows, audits = [], []
     for road, r in sorted(c["roads"].items()):
         for x in r["runs"]:
-            worst_audit = max(worst_audit, *x["audit"], 0.0)
+            audits += x["audit"]
             rows.append(
                 [
                     road,
@@ -119,10 +121,15 @@ def ceiling_section(doc: Doc, inp: Inputs) -> None:
         ],
         rows,
     )
+    audit = (
+        f"Every 100th decision is also solved by IPOPT: over {len(audits)} audited "
+        f"decisions the fast solver's cost is at most {100 * max(audits):.2g} % above "
+        f"IPOPT's (median {100 * float(np.median(audits)):.2g} %; negative: below)."
+        if audits
+        else "No run is long enough for an IPOPT audit (every 100th decision)."
+    )
     doc.para(
         "Checks (the study exits non-zero otherwise): each run's currents replayed through "
         "`MRDamper.fmu` give its exact replay's cost within 1 %, and no ceiling is below "
-        "the full optimum of its span. Every 100th decision is also solved by IPOPT: the "
-        f"fast solver's cost is at most {100 * worst_audit:.2g} % above IPOPT's there. "
-        f"Wall time {c['wall_s'] / 60:.1f} min."
+        f"the full optimum of its span. {audit} Wall time {c['wall_s'] / 60:.1f} min."
     )
