@@ -1,6 +1,7 @@
 //! `SeatSuspension.ssp` (SSP 1.0): the plant, the controller and the damper wired in closed loop,
-//! with three named parameter sets: `nominal` (the nominal scenario), `paper` and `tuned` (the
-//! nominal scenario with the controller's `preset` = paper or tuned). Every connector and parameter
+//! with three named parameter sets: `nominal` (the nominal scenario), `paper` (the paper's
+//! controller: ICSA-ANFIS-ADRC with `preset` = paper) and `tuned` (the default strategy with
+//! `preset` = tuned). Every connector and parameter
 //! is checked against the variable table of its FMU, so the system cannot name a variable that does
 //! not exist, and every value is written as its variable's own type: `ssv:Real`, `ssv:Integer`,
 //! `ssv:Boolean`, `ssv:String`, and `ssv:Enumeration` by item name for an FMI 2.0 Enumeration.
@@ -109,13 +110,27 @@ pub const SETS: &[ParameterSet] = &[
     },
     ParameterSet {
         name: "paper",
-        description: "Nominal scenario with the controller's preset = paper: the paper's reading of the parameters that say so",
-        extra: &[("SeatController", "preset", Value::Enumeration("paper"))],
+        description: "Nominal scenario with the paper's controller: strategy = adrc_icsa_anfis, preset = paper (the paper's reading of the parameters that say so)",
+        extra: &[
+            ("SeatController", "preset", Value::Enumeration("paper")),
+            (
+                "SeatController",
+                "strategy",
+                Value::Enumeration("adrc_icsa_anfis"),
+            ),
+        ],
     },
     ParameterSet {
         name: "tuned",
-        description: "Nominal scenario with the controller's preset = tuned (its default): the values tuned for the sensor configuration",
-        extra: &[("SeatController", "preset", Value::Enumeration("tuned"))],
+        description: "Nominal scenario with the controller's defaults written: the default strategy, preset = tuned (the values tuned for the sensor configuration)",
+        extra: &[
+            ("SeatController", "preset", Value::Enumeration("tuned")),
+            (
+                "SeatController",
+                "strategy",
+                Value::Enumeration(seat_controller::DEFAULT_STRATEGY),
+            ),
+        ],
     },
 ];
 
@@ -465,6 +480,9 @@ mod tests {
         let paper = between(system, "name=\"paper\"", "</ssv:ParameterSet>");
         assert!(paper.contains(
             "<ssv:Parameter name=\"SeatController.preset\"><ssv:Enumeration value=\"paper\"/>"
+        ));
+        assert!(paper.contains(
+            "<ssv:Parameter name=\"SeatController.strategy\"><ssv:Enumeration value=\"adrc_icsa_anfis\"/>"
         ));
         let nominal = between(system, "name=\"nominal\"", "</ssv:ParameterSet>");
         assert!(!nominal.contains("SeatController."));

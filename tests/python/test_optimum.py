@@ -189,7 +189,7 @@ def test_matrix_marks_a_failed_run_completes_the_others_and_the_report_says_so(
     from mrseat.report.optimum import optimum_section
 
     out = tmp_path / "optimum"
-    args = ["--dist", str(dist_dir), "--out", str(out), "--quick"]
+    args = ["--dist", str(dist_dir), "--out", str(out), "--quick", "--studies"]
     args += ["--roads", "v1_shock", "--seeds", "0", "-1", "--jobs", "2"]
     assert matrix.main(args) == 1
     index = json.loads((out / "optimum.json").read_text())
@@ -272,16 +272,18 @@ def test_a_run_killed_by_a_signal_says_so(tmp_path, monkeypatch):
 def test_matrix_runs_every_road_and_seed_then_the_studies_at_the_first_seed():
     from mrseat.optimum import matrix
 
-    names = [r.name for r in matrix.runs((3, 4))]
+    assert [r.name for r in matrix.runs()] == [f"{r}_s0" for r in matrix.ROADS]
+    names = [r.name for r in matrix.runs((3, 4), studies=True)]
     nominal = [f"{r}_s{s}" for r in matrix.ROADS for s in (3, 4)]
     assert sorted(names[: len(nominal)]) == sorted(nominal)
     assert sorted(names[len(nominal) :]) == sorted(
         [f"{r}_s3_wk" for r in matrix.ROADS] + [f"{matrix.LONG_ROAD}_s3_long"]
     )
-    long = next(r for r in matrix.runs((3,)) if r.study == "long")
-    assert long.args(matrix.FULL)[-4:] == ["--keep", "6", "--objective", "rms"]
-    window = long.args(matrix.FULL).index("--window")
-    assert long.args(matrix.FULL)[window + 1] == "8"
+    long = next(r for r in matrix.runs((3,), studies=True) if r.study == "long")
+    assert long.args(matrix.STUDIES)[-4:] == ["--keep", "6", "--objective", "rms"]
+    window = long.args(matrix.STUDIES).index("--window")
+    assert long.args(matrix.STUDIES)[window + 1] == "8"
+    assert long.args(matrix.STUDIES)[:2] == ["--duration", "20"]
 
 
 def test_shock_road_is_the_scenarios_bump(tmp_path, dist_dir, controller_fmu_path):
@@ -342,8 +344,10 @@ def test_the_box_qp_meets_the_bounds_and_the_optimality_conditions():
 
 
 def test_a_decision_reaches_the_cost_ipopt_finds_with_the_exact_hessian():
-    """The Gauss–Newton decision against IPOPT (exact Hessian) on the same NLP, from the same
-    start: within 0.1 % of its cost (independent check of the ceiling's solver)."""
+    """The Levenberg–Marquardt decision against IPOPT (exact Hessian) on the same NLP, from
+    the same start: within 2 % of its cost (independent check of the ceiling's solver; its
+    stopping tolerance trades the last percent of one decision for speed, which the
+    receding horizon does not feel: `ceiling.DecisionSolver.TOLERANCE`)."""
     import casadi as ca
     from mrseat.optimum import ceiling
     from mrseat.optimum.model import Model
@@ -374,7 +378,7 @@ def test_a_decision_reaches_the_cost_ipopt_finds_with_the_exact_hessian():
         {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes"},
     )
     best = float(ipopt(x0=guess, lbx=0.0, ubx=3.0)["f"])
-    assert ours <= best * 1.001, (ours, best)
+    assert ours <= best * 1.02, (ours, best)
 
 
 def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_dir):

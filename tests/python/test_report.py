@@ -232,6 +232,15 @@ def _write_models(d: Path) -> None:
             "trainer,run,seed,evaluations,iterations_run,seconds,rmse_current_train\n"
             f"{stem},0,2,200,20,1.5,{cur}\n{stem},1,3,180,18,1.4,{1.2 * cur}\n"
         )
+        # As `export train` writes it: every run with its scores (run 0 is the best).
+        (d / f"{stem}_runs.json").write_text(
+            json.dumps(
+                [
+                    {"trainer": name, "run": k, "scores": _scores(*TRAIN[name])}
+                    for k in range(2)
+                ]
+            )
+        )
         with (d / f"{stem}_predictions.csv").open("w") as f:
             f.write("record,k,t,stroke,stroke_velocity,current,current_predicted,")
             f.write("force,force_predicted\n")

@@ -181,4 +181,6 @@ def test_the_tiny_matrix_runs_through_the_sweep_cli_and_the_report(
     )
     section = md.read_text().split("## Robustness", 1)[1].split("\n## ", 1)[0]
     assert "Not available" not in section
-    assert section.count("| 2 |") == 2 * len(cat.strategies)  # every row: two cases
+    # A row per strategy and sensor setting, each over the two cases.
+    rows = len(catalogue.noise_variants(cat)) * len(cat.strategies)
+    assert section.count("| 2 |") == rows

@@ -225,9 +225,9 @@ def paper_master(ssp: Path):
 
 
 def test_fmpy_applies_the_paper_set(ssp, master, paper_master):
-    """The paper set's run follows our master with preset = paper as the nominal run follows
-    the nominal master, and it moves away from fmpy's nominal run by far more than the engines'
-    coupling difference, as the master's does."""
+    """The paper set's run (the paper's controller: ICSA-ANFIS-ADRC, preset = paper) follows our
+    master on that set as the nominal run follows the nominal master, and it moves away from
+    fmpy's nominal run by far more than the engines' coupling difference, as the master's does."""
     drop = 1.0
     paper = ssp_engines.run("fmpy", ssp, STOP, STEP, "paper")
     nominal = ssp_engines.run("fmpy", ssp, STOP, STEP, "nominal")
@@ -237,7 +237,7 @@ def test_fmpy_applies_the_paper_set(ssp, master, paper_master):
     print(
         f"paper vs nominal: fmpy {100 * moved:+.3f} %, master {100 * moved_master:+.3f} %"
     )
-    assert abs(moved_master) > 2 * RMS  # preset = paper changes this run
+    assert abs(moved_master) > 2 * RMS  # the paper's controller changes this run
     assert abs(moved - moved_master) <= RMS, (moved, moved_master)
     n = round(STOP / STEP)
     apart = np.max(

@@ -1,12 +1,17 @@
 //! Shared by the conformance and robustness tests of the packed FMUs: one FMU's C ABI with its
 //! variables read from its modelDescription.xml, an instance handle whose helpers return raw
 //! statuses, the serialized FMU-state layout (to read or forge the state-machine phase), and the
-//! closed loop (controller → damper → seat on a moving cab) that several tests run.
+//! closed loop of every packed FMU (plant → controller → damper → plant, as `SeatSuspension.ssp`
+//! wires them) that several tests run.
 
 #![allow(dead_code)] // each test binary uses a different part of this module
 
+use std::collections::HashMap;
 use std::ffi::CString;
+use std::io::Read;
+use std::ops::Range;
 
+use export::ssp::{CONNECTIONS, NOMINAL, Value};
 use fmi::fmi2::binding::{self as sys, Fmi2Binding, fmi2Component, fmi2FMUstate};
 use fmi::traits::FmiImport;
 use fmi_schema::fmi2::{Causality, ScalarVariableElement, Variability};
@@ -109,6 +114,12 @@ pub fn serialized_phase(bytes: &[u8]) -> Phase {
     Phase::from_code(bytes[phase_offset(bytes)])
 }
 
+/// The GUID of the model a serialized FMU state belongs to.
+pub fn serialized_guid(bytes: &[u8]) -> &str {
+    let guid_len = u16::from_le_bytes([bytes[10], bytes[11]]) as usize;
+    std::str::from_utf8(&bytes[12..12 + guid_len]).expect("the GUID is UTF-8")
+}
+
 /// A copy of `bytes` with its checksum recomputed after `edit` changed it.
 pub fn with_checksum(mut bytes: Vec<u8>, edit: impl FnOnce(&mut [u8])) -> Vec<u8> {
     let body = bytes.len() - 4;
@@ -140,8 +151,11 @@ pub struct Var {
     pub ty: Ty,
     pub causality: Causality,
     pub variability: Option<Variability>,
-    /// The start value as f64 (Real, Integer, Boolean as 0/1); strings start empty here.
+    /// The start value as f64 (Real, Integer, Enumeration, Boolean as 0/1); strings start empty
+    /// here.
     pub start: Option<f64>,
+    /// The items of an Enumeration, `(name, value)` (empty for the other types).
+    pub items: Vec<(String, i32)>,
 }
 
 impl Var {
@@ -172,20 +186,27 @@ impl Fmu {
     /// Loads `dist/<id>.fmu`; fails with the command that packs it when it is missing.
     pub fn load(id: &'static str) -> Fmu {
         let import = integration_tests::import(id);
+        let enums = Enumerations::of(id);
         let vars = import
             .model_description()
             .get_model_variables()
             .map(|v| {
-                let (ty, start) = match &v.elem {
-                    ScalarVariableElement::Real(r) => (Ty::Real, r.start),
-                    ScalarVariableElement::Integer(i) => (Ty::Integer, i.start.map(f64::from)),
-                    ScalarVariableElement::Boolean(b) => {
-                        (Ty::Boolean, b.start.map(|b| f64::from(u8::from(b))))
+                let (ty, start, items) = match &v.elem {
+                    ScalarVariableElement::Real(r) => (Ty::Real, r.start, Vec::new()),
+                    ScalarVariableElement::Integer(i) => {
+                        (Ty::Integer, i.start.map(f64::from), Vec::new())
                     }
-                    ScalarVariableElement::String => (Ty::String, None),
-                    // Integer-valued; fmi-schema 0.8 does not parse its start (0 is an item of
-                    // every enumeration of ours).
-                    ScalarVariableElement::Enumeration => (Ty::Integer, None),
+                    ScalarVariableElement::Boolean(b) => (
+                        Ty::Boolean,
+                        b.start.map(|b| f64::from(u8::from(b))),
+                        Vec::new(),
+                    ),
+                    ScalarVariableElement::String => (Ty::String, None, Vec::new()),
+                    // Integer-valued; fmi-schema 0.8 parses neither its start nor its items.
+                    ScalarVariableElement::Enumeration => {
+                        let (start, items) = enums.of_variable(id, &v.name);
+                        (Ty::Integer, start.map(f64::from), items)
+                    }
                 };
                 Var {
                     name: v.name.clone(),
@@ -194,6 +215,7 @@ impl Fmu {
                     causality: v.causality.clone(),
                     variability: v.variability,
                     start,
+                    items,
                 }
             })
             .collect();
@@ -202,6 +224,14 @@ impl Fmu {
             raw: Raw::load(id),
             vars,
         }
+    }
+
+    /// Every packed FMU (`integration_tests::fmus`), in that order.
+    pub fn all() -> Vec<Fmu> {
+        integration_tests::fmus()
+            .into_iter()
+            .map(Fmu::load)
+            .collect()
     }
 
     pub fn lib(&self) -> &Fmi2Binding {
@@ -263,6 +293,69 @@ impl Fmu {
         i.ok(i.enter(), "fmi2EnterInitializationMode");
         i.ok(i.exit(), "fmi2ExitInitializationMode");
         i
+    }
+}
+
+/// What fmi-schema 0.8 does not parse of the Enumeration variables, read from the packed
+/// modelDescription.xml: the `start` of each Enumeration variable and its `declaredType`, and the
+/// item values of each type (the exporter writes one element per tag, attributes in quotes).
+struct Enumerations {
+    variables: HashMap<String, (Option<i32>, String)>,
+    types: HashMap<String, Vec<(String, i32)>>,
+}
+
+/// The value of attribute `name` of the start tag that `tag` begins (after its element name).
+fn attribute<'x>(tag: &'x str, name: &str) -> Option<&'x str> {
+    let tag = &tag[..tag.find('>')?];
+    let at = tag.find(&format!(" {name}=\""))? + name.len() + 3;
+    tag[at..].split('"').next()
+}
+
+impl Enumerations {
+    fn of(id: &str) -> Enumerations {
+        let file = std::fs::File::open(integration_tests::fmu_path(id)).unwrap();
+        let mut xml = String::new();
+        zip::ZipArchive::new(file)
+            .unwrap()
+            .by_name("modelDescription.xml")
+            .unwrap()
+            .read_to_string(&mut xml)
+            .unwrap();
+        let mut variables = HashMap::new();
+        for v in xml.split("<ScalarVariable").skip(1) {
+            let v = &v[..v.find("</ScalarVariable>").unwrap_or(v.len())];
+            if let (Some(name), Some(at)) = (attribute(v, "name"), v.find("<Enumeration")) {
+                let e = &v[at + "<Enumeration".len()..];
+                let start = attribute(e, "start").map(|s| s.parse().unwrap());
+                let ty = attribute(e, "declaredType").unwrap_or_default().to_owned();
+                variables.insert(name.to_owned(), (start, ty));
+            }
+        }
+        let mut types = HashMap::new();
+        for t in xml.split("<SimpleType").skip(1) {
+            let t = &t[..t.find("</SimpleType>").unwrap_or(t.len())];
+            let items = t
+                .split("<Item")
+                .skip(1)
+                .map(|i| {
+                    let name = attribute(i, "name").unwrap().to_owned();
+                    (name, attribute(i, "value").unwrap().parse().unwrap())
+                })
+                .collect();
+            types.insert(attribute(t, "name").unwrap().to_owned(), items);
+        }
+        Enumerations { variables, types }
+    }
+
+    /// The start value and the item values of the Enumeration variable `name`.
+    fn of_variable(&self, id: &str, name: &str) -> (Option<i32>, Vec<(String, i32)>) {
+        let (start, ty) = &self.variables[name];
+        let items = self.types.get(ty).cloned().unwrap_or_default();
+        assert!(
+            !items.is_empty(),
+            "{id}: {name} is of type '{ty}', which has no items"
+        );
+        (*start, items)
     }
 }
 
@@ -359,6 +452,43 @@ impl Instance<'_> {
             self.lib()
                 .fmi2SetInteger(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
         }
+    }
+
+    pub fn set_boolean(&self, vrs: &[u32], values: &[i32]) -> Status {
+        assert_eq!(vrs.len(), values.len());
+        unsafe {
+            self.lib()
+                .fmi2SetBoolean(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        }
+    }
+
+    /// Sets the variable `name` to `value` (of its type), asserting fmi2OK.
+    pub fn set_value(&self, name: &str, value: Value) {
+        let var = self.fmu.var(name);
+        let what = format!("{name} = {}", value_text(value));
+        let s = match (var.ty, value) {
+            (Ty::Real, Value::Real(x)) => self.set_real(&[var.vr], &[x]),
+            (Ty::Integer, Value::Integer(n)) => self.set_integer(&[var.vr], &[n]),
+            (Ty::Integer, Value::Enumeration(item)) => {
+                let n = var
+                    .items
+                    .iter()
+                    .find(|i| i.0 == item)
+                    .unwrap_or_else(|| panic!("{}: {what}: no such item", self.fmu.id))
+                    .1;
+                self.set_integer(&[var.vr], &[n])
+            }
+            (Ty::Boolean, Value::Boolean(b)) => self.set_boolean(&[var.vr], &[i32::from(b)]),
+            (Ty::String, Value::String(text)) => {
+                let text = CStrings::new(&[text]);
+                unsafe {
+                    self.lib()
+                        .fmi2SetString(self.c, &var.vr, 1, text.ptrs.as_ptr())
+                }
+            }
+            (ty, _) => panic!("{}: {what}: {name} is {ty:?}", self.fmu.id),
+        };
+        self.ok(s, &what);
     }
 
     /// The outputs, asserting fmi2OK.
@@ -467,129 +597,158 @@ impl CStrings {
     }
 }
 
-/// The cab motion: two sines (1.8 and 4.7 Hz) scaled by `amplitude`; displacement and velocity.
-pub fn cab(t: f64, amplitude: f64) -> (f64, f64) {
-    let (w1, w2) = (
-        2.0 * std::f64::consts::PI * 1.8,
-        2.0 * std::f64::consts::PI * 4.7,
-    );
-    (
-        amplitude * ((w1 * t).sin() + 0.4 * (w2 * t).sin()),
-        amplitude * (w1 * (w1 * t).cos() + 0.4 * w2 * (w2 * t).cos()),
-    )
-}
-
-/// The seat of controller_importer.rs (10 kg on a 13.16 kN/m spring to the cab), here with the
-/// damper force read from the MRDamper FMU.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Seat {
-    pub z: f64,
-    pub v: f64,
-    pub a: f64,
+fn value_text(v: Value) -> String {
+    match v {
+        Value::Real(x) => format!("{x}"),
+        Value::Integer(n) => format!("{n}"),
+        Value::Boolean(b) => format!("{b}"),
+        Value::String(s) => format!("'{s}'"),
+        Value::Enumeration(item) => item.to_owned(),
+    }
 }
 
 pub const H: f64 = 1e-3;
-const M_S: f64 = 10.0;
-const K_S: f64 = 13_160.0;
 
-/// One closed loop: the controller's `current` drives the damper, whose force moves the seat.
+/// A parameter of a run: `(FMU, variable, value)`, set in the instantiated state.
+pub type Setting = (&'static str, &'static str, Value);
+
+/// The closed loop of every packed FMU, one instance each: wired as `SeatSuspension.ssp` wires
+/// them (`export::ssp::CONNECTIONS`: the plant's seat and stroke to the controller and the damper,
+/// the controller's current to the damper, the damper's force to the plant), with the nominal
+/// scenario's parameters (`export::ssp::NOMINAL`: the plant's seeded ISO 8608 class D road) and
+/// then the run's own settings. An FMU the system does not wire steps along with its inputs at
+/// their start values.
 pub struct Loop<'a> {
-    pub controller: Instance<'a>,
-    pub damper: Instance<'a>,
-    pub seat: Seat,
-    pub amplitude: f64,
+    pub insts: Vec<Instance<'a>>,
     pub k: usize,
-    c_inputs: Vec<u32>,
-    c_current: u32,
-    d_inputs: Vec<u32>,
+    /// `(from instance, output, to instance, input)`, in the order of `CONNECTIONS`, which
+    /// follows the signal (the plant's outputs depend on its state only).
+    wires: Vec<(usize, u32, usize, u32)>,
 }
 
-/// What one loop step produced: every output of both FMUs.
+/// What one loop step produced: every Real output of every FMU, in the order of `Loop::insts`.
 pub type Sample = Vec<f64>;
 
 impl<'a> Loop<'a> {
-    /// A loop with the controller running `strategy` and the cab moving with `amplitude` [m].
-    pub fn new(
-        controller: &'a Fmu,
-        damper: &'a Fmu,
-        name: &str,
-        strategy: i32,
-        amplitude: f64,
-    ) -> Loop<'a> {
-        let strategy_vr = controller.vr("strategy");
-        let c = controller.running(&format!("{name}-controller"), |i| {
-            i.ok(i.set_integer(&[strategy_vr], &[strategy]), "strategy");
-        });
-        let d = damper.running(&format!("{name}-damper"), |_| {});
-        Loop {
-            c_inputs: [
-                "seat_displacement",
-                "seat_velocity",
-                "seat_acceleration",
-                "stroke",
-                "stroke_velocity",
-            ]
-            .map(|n| controller.vr(n))
-            .to_vec(),
-            c_current: controller.vr("current"),
-            d_inputs: ["stroke", "stroke_velocity", "current"]
-                .map(|n| damper.vr(n))
-                .to_vec(),
-            controller: c,
-            damper: d,
-            seat: Seat {
-                z: 0.0,
-                v: 0.0,
-                a: 0.0,
-            },
-            amplitude,
-            k: 0,
+    /// A loop of `fmus` (`Fmu::all()`) whose instances are called `<name>-<id>`.
+    pub fn new(fmus: &'a [Fmu], name: &str, settings: &[Setting]) -> Loop<'a> {
+        let index = |id: &str| {
+            fmus.iter()
+                .position(|f| f.id == id)
+                .unwrap_or_else(|| panic!("the system names {id}, which is not packed"))
+        };
+        for &(id, ..) in NOMINAL.iter().chain(settings) {
+            index(id);
         }
+        let insts = fmus
+            .iter()
+            .map(|f| {
+                f.running(&format!("{name}-{}", f.id), |i| {
+                    for &(id, var, value) in NOMINAL.iter().chain(settings) {
+                        if id == f.id {
+                            i.set_value(var, value);
+                        }
+                    }
+                })
+            })
+            .collect();
+        let real = |f: &Fmu, name: &str, causality: Causality| {
+            let v = f.var(name);
+            assert!(
+                v.ty == Ty::Real && v.causality == causality,
+                "{}.{name} is wired as a Real {causality:?}",
+                f.id
+            );
+            v.vr
+        };
+        let wires = CONNECTIONS
+            .iter()
+            .map(|&(a, out, b, inp)| {
+                let (from, to) = (index(a), index(b));
+                (
+                    from,
+                    real(&fmus[from], out, Causality::Output),
+                    to,
+                    real(&fmus[to], inp, Causality::Input),
+                )
+            })
+            .collect();
+        Loop { insts, k: 0, wires }
     }
 
-    /// One communication step of both FMUs and the seat (semi-implicit Euler, 10 substeps).
+    /// One communication step: each connection (output read, input set), then every FMU steps.
     pub fn step(&mut self) -> Sample {
         let t = self.k as f64 * H;
-        let (zc, vc) = cab(t, self.amplitude);
-        let s = self.seat;
-        let (x, xv) = (s.z - zc, s.v - vc);
-        let c = &self.controller;
-        c.ok(
-            c.set_real(&self.c_inputs, &[s.z, s.v, s.a, x, xv]),
-            "set measurements",
-        );
-        let (st, i) = c.get_real(&[self.c_current]);
-        c.ok(st, "get current");
-        let d = &self.damper;
-        d.ok(
-            d.set_real(&self.d_inputs, &[x, xv, i[0]]),
-            "set damper inputs",
-        );
-        let (st, f) = d.get_real(&[d.fmu.vr("force")]);
-        d.ok(st, "get force");
-        let status = c.step(t, H);
-        assert!(
-            status == OK || status == WARNING,
-            "controller step: {}",
-            status_name(status)
-        );
-        d.ok(d.step(t, H), "damper step");
-        let n = 10;
-        for j in 0..n {
-            let (zc, _) = cab(t + j as f64 * H / n as f64, self.amplitude);
-            self.seat.a = (-K_S * (self.seat.z - zc) - f[0]) / M_S;
-            self.seat.v += self.seat.a * H / n as f64;
-            self.seat.z += self.seat.v * H / n as f64;
+        for &(from, out, to, inp) in &self.wires {
+            let (a, b) = (&self.insts[from], &self.insts[to]);
+            let (s, x) = a.get_real(&[out]);
+            a.ok(s, "fmi2GetReal (a wired output)");
+            b.ok(b.set_real(&[inp], &x), "fmi2SetReal (a wired input)");
+        }
+        for i in &self.insts {
+            let s = i.step(t, H);
+            assert!(
+                s == OK || s == WARNING,
+                "{} step at t = {t} s: {} ({})",
+                i.fmu.id,
+                status_name(s),
+                i.last_message()
+            );
         }
         self.k += 1;
-        let mut out = c.outputs();
-        out.extend(d.outputs());
-        out.extend([self.seat.z, self.seat.v, self.seat.a]);
-        out
+        self.insts.iter().flat_map(|i| i.outputs()).collect()
     }
 
     pub fn run(&mut self, steps: usize) -> Vec<Sample> {
         (0..steps).map(|_| self.step()).collect()
+    }
+
+    /// Where each FMU's outputs are in a `Sample`.
+    pub fn spans(&self) -> Vec<(&'static str, Range<usize>)> {
+        let mut at = 0;
+        self.insts
+            .iter()
+            .map(|i| {
+                let n = i.fmu.outputs().len();
+                at += n;
+                (i.fmu.id, at - n..at)
+            })
+            .collect()
+    }
+
+    /// Every instance's FMU state, taken now (each owned by its instance).
+    pub fn get_states(&self) -> Vec<fmi2FMUstate> {
+        self.insts.iter().map(|i| i.get_state()).collect()
+    }
+
+    /// Restores states of [`Loop::get_states`] and the step count `k`.
+    pub fn set_states(&mut self, states: &[fmi2FMUstate], k: usize) {
+        for (i, &s) in self.insts.iter().zip(states) {
+            i.ok(i.set_state(s), "fmi2SetFMUstate");
+        }
+        self.k = k;
+    }
+
+    pub fn free_states(&self, states: Vec<fmi2FMUstate>) {
+        for (i, mut s) in self.insts.iter().zip(states) {
+            i.ok(i.free_state(&mut s), "fmi2FreeFMUstate");
+        }
+    }
+
+    /// Every instance's state serialized now.
+    pub fn snapshots(&self) -> Vec<Vec<u8>> {
+        self.insts.iter().map(|i| i.snapshot()).collect()
+    }
+
+    /// Deserializes `bytes` (of [`Loop::snapshots`]) into the instances and sets the step count.
+    pub fn load(&mut self, bytes: &[Vec<u8>], k: usize) {
+        for (i, b) in self.insts.iter().zip(bytes) {
+            let (s, mut state) = i.deserialize(b);
+            i.ok(s, "fmi2DeSerializeFMUstate");
+            i.ok(i.set_state(state), "fmi2SetFMUstate");
+            i.ok(i.free_state(&mut state), "fmi2FreeFMUstate");
+        }
+        self.k = k;
     }
 }
 

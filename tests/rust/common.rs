@@ -35,6 +35,98 @@ pub fn dist_dir() -> PathBuf {
     .clone()
 }
 
+/// The model identifiers of every FMU `export` packs, in the order of `mr_seat_fmu::MODELS` (one
+/// FMU per entry): the list the guard suites (api_misuse, fuzz_api, threads, determinism, the
+/// memory example under valgrind) run over, so that a model added to `MODELS` joins them. Each
+/// is loaded through [`fmu_path`], so a dist without one of them fails.
+pub fn fmus() -> Vec<&'static str> {
+    mr_seat_fmu::MODELS
+        .iter()
+        .map(|e| (e.info)().identifier)
+        .collect()
+}
+
+/// A legal input and step size that the model cannot complete: `fmi2DoStep` returns fmi2Discard
+/// with a message containing `message`, and the instance is in stepFailed.
+#[derive(Clone, Copy, Debug)]
+pub struct FailingStep {
+    pub input: &'static str,
+    pub value: f64,
+    pub h: f64,
+    pub message: &'static str,
+}
+
+/// What the guard suites need to know about an FMU beyond its modelDescription.xml. An FMU that
+/// [`FACTS`] does not list has none of these (a new FMU joins the suites with that default).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Facts {
+    /// How to reach stepFailed through the API, when the model can fail a step at all.
+    pub failing_step: Option<FailingStep>,
+    /// Outputs bounded by a variable: `(output, lower bound, variable holding the upper bound)`.
+    pub bounded_outputs: &'static [(&'static str, f64, &'static str)],
+    /// Real parameters that make a run of a few steps cheap, for the checks that make many short
+    /// runs (the memory check under valgrind): `(parameter, value)`.
+    pub short_run: &'static [(&'static str, f64)],
+}
+
+/// The per-FMU facts, in one place.
+/// - MRDamper: a stroke velocity of 1 km/s makes Eq. 4 so stiff that a 1 s step exhausts the
+///   integrator's substep budget (fmi2Discard). It is the only model that can fail a step:
+///   SeatController only refuses a non-positive step (which the runtime refuses first) and holds
+///   its sample with fmi2Warning otherwise; SeatCab's step is exact and its only step failure, a
+///   step past the generated road, is a model error (fmi2Error), not stepFailed.
+/// - SeatController: the commanded current stays in [0, I_max in use].
+/// - SeatCab: a generated road of 1 s sampled at 100 Hz instead of 60 s at 1 kHz (the FFT of the
+///   generator spans at least 4 / (n_min dx) samples, dx = speed / rate: 60 ms at 1 kHz, valgrind's
+///   memcheck ~40 times that).
+pub const FACTS: &[(&str, Facts)] = &[
+    (
+        "MRDamper",
+        Facts {
+            failing_step: Some(FailingStep {
+                input: "stroke_velocity",
+                value: 1e3,
+                h: 1.0,
+                message: "substeps",
+            }),
+            bounded_outputs: &[],
+            short_run: &[],
+        },
+    ),
+    (
+        "SeatController",
+        Facts {
+            failing_step: None,
+            bounded_outputs: &[("current", 0.0, "I_max_in_use")],
+            short_run: &[],
+        },
+    ),
+    (
+        "SeatCab",
+        Facts {
+            failing_step: None,
+            bounded_outputs: &[],
+            short_run: &[("road_duration", 1.0), ("road_rate", 100.0)],
+        },
+    ),
+];
+
+/// The facts of the FMU `id` (the default when [`FACTS`] does not list it); every FMU [`FACTS`]
+/// lists must be packed.
+pub fn facts(id: &str) -> Facts {
+    let packed = fmus();
+    for (listed, _) in FACTS {
+        assert!(
+            packed.contains(listed),
+            "FACTS lists {listed}, which is not a packed FMU ({packed:?})"
+        );
+    }
+    FACTS
+        .iter()
+        .find(|f| f.0 == id)
+        .map_or_else(Facts::default, |f| f.1)
+}
+
 /// The packed FMU of `id`.
 pub fn fmu_path(id: &str) -> PathBuf {
     let p = dist_dir().join(format!("{id}.fmu"));

@@ -1,26 +1,41 @@
-//! Random sequences of FMI calls with random arguments on both FMUs at once (proptest): NaN,
-//! infinities, huge and tiny values, random value references, random state transitions, FMU
-//! states got, set, freed, serialized and deserialized (also across the two models), and
-//! random or edited byte buffers into fmi2DeSerializeFMUstate. Required of every call: no crash,
-//! no panic escaping (the runtime turns a caught panic into fmi2Fatal, so any fmi2Fatal fails),
-//! a status that is fmi2OK, fmi2Warning, fmi2Discard or fmi2Error; and whenever the outputs can
-//! be read they are finite (the controller's current also within [0, I_max]).
+//! Random sequences of FMI calls with random arguments on every packed FMU at once (proptest):
+//! NaN, infinities, huge and tiny values, random value references, random state transitions, FMU
+//! states got, set, freed, serialized and deserialized (also across the models), and random or
+//! edited byte buffers into fmi2DeSerializeFMUstate. Required of every call: no crash, no panic
+//! escaping (the runtime turns a caught panic into fmi2Fatal, so any fmi2Fatal fails), a status
+//! that is fmi2OK, fmi2Warning, fmi2Discard or fmi2Error; and whenever the outputs can be read they
+//! are finite (and within the bounds `integration_tests::FACTS` gives, e.g. the controller's
+//! current within [0, I_max in use]).
 //!
-//! CI budget: 256 cases of up to 40 calls (and 256 checksummed garbage states). A longer run:
+//! A call that does not return within `CALL_DEADLINE` ends the test process with the call and its
+//! case printed (a hang inside an FMU fails at once instead of running into CI's timeout).
+//!
+//! CI budget: 256 cases of up to 20 calls per FMU, interleaved over one instance of each (and 256
+//! checksummed garbage states per FMU). A longer run:
 //! `PROPTEST_CASES=20000 cargo test --release -p integration-tests --test fuzz_api`.
 
 #[path = "abi.rs"]
 mod abi;
 
+use std::collections::HashMap;
 use std::ffi::CString;
+use std::io::Write;
 use std::ptr::null_mut;
+use std::sync::{Mutex, Once};
+use std::thread::ThreadId;
+use std::time::{Duration, Instant};
 
 use abi::{CStrings, ERROR, FATAL, Fmu, Instance, OK, Status, Ty, status_name};
 use fmi::fmi2::binding::{self as sys, fmi2FMUstate};
+use integration_tests::facts;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 
 const SLOTS: usize = 4;
+/// Random calls per case and FMU (at most).
+const CALLS_PER_FMU: usize = 20;
+/// Values of one `Op::SetInputs`, given to the inputs in turn (repeated when an FMU has more).
+const INPUT_VALUES: usize = 8;
 
 #[derive(Clone, Debug)]
 enum Edit {
@@ -53,8 +68,8 @@ enum Bytes {
 
 #[derive(Clone, Debug)]
 enum Op {
-    /// Every input of the FMU, in value-reference order of its inputs.
-    SetInputs([f64; 5]),
+    /// Every Real input of the FMU, in value-reference order, the values in turn.
+    SetInputs(Vec<f64>),
     SetReal(Vec<(u32, f64)>),
     SetInteger(Vec<(u32, i32)>),
     SetBoolean(Vec<(u32, i32)>),
@@ -122,8 +137,10 @@ fn real() -> impl Strategy<Value = f64> {
     ]
 }
 
-fn vr() -> impl Strategy<Value = u32> {
-    prop_oneof![6 => 0u32..6, 3 => 0u32..26, 1 => any::<u32>()]
+/// A value reference: mostly small, often one of some variable (`end` is one past the largest
+/// value reference of any type of any FMU), sometimes any.
+fn vr(end: u32) -> impl Strategy<Value = u32> {
+    prop_oneof![6 => 0u32..6, 3 => 0u32..end, 1 => any::<u32>()]
 }
 
 fn int() -> impl Strategy<Value = i32> {
@@ -162,7 +179,8 @@ fn bytes() -> impl Strategy<Value = Bytes> {
     ]
 }
 
-fn op() -> impl Strategy<Value = Op> {
+fn op(vr_end: u32) -> impl Strategy<Value = Op> {
+    let vr = move || vr(vr_end);
     let slot = 0..SLOTS;
     let categories = prop::collection::vec(
         prop::sample::select(vec![
@@ -175,7 +193,7 @@ fn op() -> impl Strategy<Value = Op> {
         0..3,
     );
     prop_oneof![
-        8 => [real(), real(), real(), real(), real()].prop_map(Op::SetInputs),
+        8 => prop::collection::vec(real(), INPUT_VALUES).prop_map(Op::SetInputs),
         4 => prop::collection::vec((vr(), real()), 0..6).prop_map(Op::SetReal),
         1 => prop::collection::vec((vr(), int()), 0..3).prop_map(Op::SetInteger),
         1 => prop::collection::vec((vr(), int()), 0..3).prop_map(Op::SetBoolean),
@@ -218,13 +236,13 @@ fn op() -> impl Strategy<Value = Op> {
     ]
 }
 
-/// How far each instance gets through the ordinary calling sequence before the random calls
-/// (0 instantiated, 1 initializationMode, 2 stepComplete), which FMU each call goes to
-/// (0 damper, 1 controller), and the call.
-fn program() -> impl Strategy<Value = ([u8; 2], Vec<(usize, Op)>)> {
+/// How far each of the `n` instances (one per FMU) gets through the ordinary calling sequence
+/// before the random calls (0 instantiated, 1 initializationMode, 2 stepComplete), which FMU each
+/// call goes to (its index in `Fmu::all()`), and the call.
+fn program(n: usize, vr_end: u32) -> impl Strategy<Value = (Vec<u8>, Vec<(usize, Op)>)> {
     (
-        [lead_in(), lead_in()],
-        prop::collection::vec((0usize..2, op()), 1..40),
+        prop::collection::vec(lead_in(), n),
+        prop::collection::vec((0..n, op(vr_end)), 1..CALLS_PER_FMU * n),
     )
 }
 
@@ -277,12 +295,56 @@ fn config() -> Config {
     }
 }
 
-/// The FMUs' states in the case's slots, each with the index of the instance that made it.
+/// One instance of each FMU, and the FMU states in the case's slots, each with the index of the
+/// instance that made it.
 struct Run<'a> {
-    fmus: [&'a Fmu; 2],
-    inst: [Instance<'a>; 2],
+    fmus: &'a [Fmu],
+    inst: Vec<Instance<'a>>,
     slots: [Option<(usize, fmi2FMUstate)>; SLOTS],
     pool: Vec<Vec<u8>>,
+}
+
+/// How long one FMI call (or output check) may take before the watchdog ends the process.
+const CALL_DEADLINE: Duration = Duration::from_secs(60);
+
+/// The call each test thread is in: when it started and what it is.
+static CALLS: Mutex<Option<HashMap<ThreadId, (Instant, String)>>> = Mutex::new(None);
+
+/// Runs `call` (described by `what`) under the watchdog: a thread that ends the process, naming
+/// the call, when a call has not returned within `CALL_DEADLINE` (an FMU call cannot be
+/// interrupted, and a hang would otherwise hold the test until CI times out).
+fn watched<T>(what: impl FnOnce() -> String, call: impl FnOnce() -> T) -> T {
+    static WATCHDOG: Once = Once::new();
+    WATCHDOG.call_once(|| {
+        std::thread::spawn(|| {
+            loop {
+                std::thread::sleep(Duration::from_secs(1));
+                let calls = CALLS.lock().unwrap();
+                let late = calls
+                    .iter()
+                    .flatten()
+                    .find(|c| c.1.0.elapsed() > CALL_DEADLINE);
+                if let Some((_, (_, what))) = late {
+                    // Past the test harness's capture of eprintln!, which exit would discard.
+                    let _ = writeln!(
+                        std::io::stderr(),
+                        "fuzz_api: no return within {CALL_DEADLINE:?} (a hang in the FMU): {what}"
+                    );
+                    std::process::exit(101);
+                }
+            }
+        });
+    });
+    let me = std::thread::current().id();
+    let entry = (Instant::now(), what());
+    CALLS
+        .lock()
+        .unwrap()
+        .get_or_insert_with(HashMap::new)
+        .insert(me, entry);
+    let out = call();
+    CALLS.lock().unwrap().as_mut().unwrap().remove(&me);
+    out
 }
 
 fn accept(status: Status, what: &dyn Fn() -> String) -> Result<(), TestCaseError> {
@@ -303,6 +365,7 @@ impl Run<'_> {
             match op {
                 Op::SetInputs(x) => {
                     let v = self.fmus[target].inputs();
+                    let x: Vec<f64> = (0..v.len()).map(|k| x[k % x.len()]).collect();
                     l.fmi2SetReal(c, v.as_ptr(), v.len(), x.as_ptr())
                 }
                 Op::SetReal(pairs) => {
@@ -500,8 +563,7 @@ impl Run<'_> {
         }
     }
 
-    /// The outputs, when they can be read, are finite; the controller's current is in
-    /// [0, I_max].
+    /// The outputs, when they can be read, are finite and within the FMU's bounds (`FACTS`).
     fn check_outputs(&self, target: usize, what: &dyn Fn() -> String) -> Result<(), TestCaseError> {
         let i = &self.inst[target];
         let (s, out) = i.get_real(&self.fmus[target].outputs());
@@ -515,13 +577,13 @@ impl Run<'_> {
             what(),
             out
         );
-        if self.fmus[target].id == "SeatController" {
-            let (s, v) = i.get_real(&[i.fmu.vr("current"), i.fmu.vr("I_max")]);
+        for &(output, low, high) in facts(i.fmu.id).bounded_outputs {
+            let (s, v) = i.get_real(&[i.fmu.vr(output), i.fmu.vr(high)]);
             accept(s, what)?;
             if s == OK {
                 prop_assert!(
-                    (0.0..=v[1]).contains(&v[0]),
-                    "{}: current {} outside [0, I_max = {}]",
+                    (low..=v[1]).contains(&v[0]),
+                    "{}: {output} = {} outside [{low}, {high} = {}]",
                     what(),
                     v[0],
                     v[1]
@@ -543,19 +605,25 @@ impl Drop for Run<'_> {
 
 #[test]
 fn random_call_sequences() {
-    let damper = Fmu::load("MRDamper");
-    let controller = Fmu::load("SeatController");
+    let fmus = Fmu::all();
+    let vr_end = fmus
+        .iter()
+        .flat_map(|f| [Ty::Real, Ty::Integer, Ty::Boolean, Ty::String].map(|t| f.vr_end(t)))
+        .max()
+        .unwrap();
     let mut runner = TestRunner::new(config());
     let case = std::cell::Cell::new(0usize);
     // Per kind of call: how often each status came back (OK, Warning, Discard, Error).
     let tally = std::cell::RefCell::new(std::collections::BTreeMap::<&str, [usize; 4]>::new());
     runner
-        .run(&program(), |(lead_in, prog)| {
+        .run(&program(fmus.len(), vr_end), |(lead_in, prog)| {
             case.set(case.get() + 1);
-            let fmus = [&damper, &controller];
             let mut run = Run {
-                inst: fmus.map(|f| f.instantiate(&format!("fuzz-{}-{}", f.id, case.get()))),
-                fmus,
+                inst: fmus
+                    .iter()
+                    .map(|f| f.instantiate(&format!("fuzz-{}-{}", f.id, case.get())))
+                    .collect(),
+                fmus: &fmus,
                 slots: [None; SLOTS],
                 pool: Vec::new(),
             };
@@ -569,7 +637,14 @@ fn random_call_sequences() {
                 }
             }
             for (k, (target, op)) in prog.iter().enumerate() {
-                let status = run.call(*target, op);
+                let call = || {
+                    format!(
+                        "case {}, call {k} ({} {op:?})",
+                        case.get(),
+                        fmus[*target].id
+                    )
+                };
+                let status = watched(call, || run.call(*target, op));
                 if let Some(n) = tally
                     .borrow_mut()
                     .entry(kind(op))
@@ -587,7 +662,10 @@ fn random_call_sequences() {
                     )
                 };
                 accept(status, &what)?;
-                run.check_outputs(*target, &what)?;
+                watched(
+                    || format!("{}, reading the outputs", call()),
+                    || run.check_outputs(*target, &what),
+                )?;
             }
             Ok(())
         })
@@ -595,8 +673,9 @@ fn random_call_sequences() {
     let tally = tally.into_inner();
     let calls: usize = tally.values().flatten().sum();
     println!(
-        "fuzz: {} cases, {calls} calls; per function [OK, Warning, Discard, Error]:",
-        case.get()
+        "fuzz: {} cases, {calls} calls over {:?}; per function [OK, Warning, Discard, Error]:",
+        case.get(),
+        fmus.iter().map(|f| f.id).collect::<Vec<_>>()
     );
     for (name, n) in &tally {
         println!("  {name:30} {n:?}");
@@ -616,7 +695,7 @@ fn checksummed_edited_states() {
         4 => edits.prop_map(Ok),
         1 => random_body.prop_map(Err),
     ];
-    for fmu in [Fmu::load("MRDamper"), Fmu::load("SeatController")] {
+    for fmu in Fmu::all() {
         let i = fmu.running(&format!("{}-edited", fmu.id), |_| {});
         for k in 0..5 {
             i.ok(i.step(k as f64 * 1e-3, 1e-3), "fmi2DoStep");
@@ -642,14 +721,21 @@ fn checksummed_edited_states() {
                         abi::with_checksum(b, |_| {})
                     }
                 };
-                let (s, mut state) = i.deserialize(&bytes);
+                let shown = |call: &str| {
+                    let hex: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
+                    format!("{}: {call} of the edited state {hex}", fmu.id)
+                };
+                let (s, mut state) = watched(
+                    || shown("fmi2DeSerializeFMUstate"),
+                    || i.deserialize(&bytes),
+                );
                 accept(s, &|| {
                     format!("fmi2DeSerializeFMUstate: {}", i.last_message())
                 })?;
                 if s != OK {
                     return Ok(());
                 }
-                let set = i.set_state(state);
+                let set = watched(|| shown("fmi2SetFMUstate"), || i.set_state(state));
                 accept(set, &|| format!("fmi2SetFMUstate: {}", i.last_message()))?;
                 i.ok(i.free_state(&mut state), "fmi2FreeFMUstate");
                 if set == OK {
@@ -671,9 +757,11 @@ fn checksummed_edited_states() {
                         )
                     };
                     if ts == OK {
-                        accept(i.step(t, 1e-3), &|| {
-                            format!("fmi2DoStep: {}", i.last_message())
-                        })?;
+                        let step = watched(
+                            || shown("fmi2DoStep after fmi2SetFMUstate"),
+                            || i.step(t, 1e-3),
+                        );
+                        accept(step, &|| format!("fmi2DoStep: {}", i.last_message()))?;
                         let (g, out) = i.get_real(&outputs);
                         prop_assert!(
                             g != OK || out.iter().all(|x| x.is_finite()),

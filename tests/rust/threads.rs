@@ -1,6 +1,7 @@
-//! Both FMUs from 8 threads at once: each thread runs its own instances in a closed loop
-//! (controller → damper → seat on a moving cab, `abi::Loop`), with its own strategy and cab
-//! amplitude; the results must be bit-identical to the same runs done one after another.
+//! Every packed FMU from 8 threads at once: each thread runs its own instances of all of them in
+//! the closed loop (`abi::Loop`: the plant on its seeded road, the controller, the damper, wired
+//! as `SeatSuspension.ssp` wires them), with its own strategy and road; the results must be
+//! bit-identical to the same runs done one after another.
 //! (canBeInstantiatedOnlyOncePerProcess = false: instances share nothing.)
 
 #[path = "abi.rs"]
@@ -9,21 +10,22 @@ mod abi;
 use std::sync::Barrier;
 
 use abi::{Fmu, Loop, bits};
+use export::ssp::Value;
 
 const THREADS: usize = 8;
 const STEPS: usize = 10_000;
 
-/// The run of thread `k`: strategies 0–6 and back to 5, amplitudes 6–13 mm; it starts
-/// stepping when `start` lets it (every thread at once).
-fn run(controller: &Fmu, damper: &Fmu, k: usize, tag: &str, start: &Barrier) -> Vec<Vec<u64>> {
+/// The run of thread `k`: strategies 0–6 and back to 5, road seeds 0–7; it starts stepping when
+/// `start` lets it (every thread at once).
+fn run(fmus: &[Fmu], k: usize, tag: &str, start: &Barrier) -> Vec<Vec<u64>> {
     let strategy = [0, 1, 2, 3, 4, 5, 6, 5][k];
-    let amplitude = 0.006 + 0.001 * k as f64;
     let mut l = Loop::new(
-        controller,
-        damper,
+        fmus,
         &format!("{tag}-{k}"),
-        strategy,
-        amplitude,
+        &[
+            ("SeatController", "strategy", Value::Integer(strategy)),
+            ("SeatCab", "road_seed", Value::Integer(k as i32)),
+        ],
     );
     start.wait();
     bits(&l.run(STEPS))
@@ -31,18 +33,17 @@ fn run(controller: &Fmu, damper: &Fmu, k: usize, tag: &str, start: &Barrier) -> 
 
 #[test]
 fn eight_threads_match_the_sequential_runs() {
-    let controller = Fmu::load("SeatController");
-    let damper = Fmu::load("MRDamper");
+    let fmus = Fmu::all();
     let alone = Barrier::new(1);
     let sequential: Vec<_> = (0..THREADS)
-        .map(|k| run(&controller, &damper, k, "sequential", &alone))
+        .map(|k| run(&fmus, k, "sequential", &alone))
         .collect();
     let together = Barrier::new(THREADS);
     let parallel: Vec<_> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..THREADS)
             .map(|k| {
-                let (c, d, b) = (&controller, &damper, &together);
-                s.spawn(move || run(c, d, k, "thread", b))
+                let (f, b) = (&fmus, &together);
+                s.spawn(move || run(f, k, "thread", b))
             })
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()

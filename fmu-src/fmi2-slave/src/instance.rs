@@ -81,6 +81,10 @@ pub(crate) trait Scalar: Copy {
     fn store(v: &mut Values) -> &mut Vec<Self>;
     /// Checks a value against the variable's declaration; the error says why.
     fn check(var: &Variable, value: Self) -> Result<(), String>;
+    /// Whether the value is a finite number (every Integer and Boolean is).
+    fn finite(self) -> bool {
+        true
+    }
 }
 
 impl Scalar for f64 {
@@ -105,6 +109,10 @@ impl Scalar for f64 {
         } else {
             Err(real_refusal(var, value))
         }
+    }
+    #[inline]
+    fn finite(self) -> bool {
+        self.is_finite()
     }
 }
 
@@ -424,10 +432,33 @@ impl Instance {
             Err(e) => return self.fail(Status::Error, &format!("{api}: {e}")),
         };
         let store = T::store(&mut self.values);
+        let mut finite = true;
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = to(store[vr as usize]);
+            let x = store[vr as usize];
+            finite &= x.finite();
+            *o = to(x);
+        }
+        if !finite && let Some(e) = self.non_finite_read::<T>(api, vrs) {
+            return self.fail(Status::Error, &e);
         }
         if warned { Status::Warning } else { Status::Ok }
+    }
+
+    /// The first value of `vrs` that is not finite and not an input written so (after a step
+    /// that failed its output check, the model's values are not a state it can continue from).
+    #[cold]
+    fn non_finite_read<T: Scalar>(&mut self, api: &str, vrs: &[u32]) -> Option<String> {
+        let written = |v: &Variable| v.causality == Causality::Input && v.non_finite_ok;
+        let by_vr = &self.by_vr[T::TYPE as usize];
+        let store = T::store(&mut self.values);
+        let vr = *vrs.iter().find(|&&vr| {
+            !store[vr as usize].finite() && !by_vr.get(vr as usize).is_some_and(|v| written(v))
+        })?;
+        let name = self.variable(T::TYPE, vr).map_or("?", |v| v.name);
+        Some(format!(
+            "{api}: '{name}' is not finite (phase {}); reset the instance or restore an FMU state",
+            self.phase.standard_name()
+        ))
     }
 
     pub(crate) fn get_strings(&mut self, api: &str, vrs: &[u32]) -> Result<(), Status> {

@@ -129,7 +129,18 @@ pub enum StepError {
     /// A step-size entry of the state is not positive.
     #[error("state {field} = {value} must be > 0")]
     InvalidState { field: &'static str, value: f64 },
+    /// A restored state lies where the model cannot go ([`MrDamper::restore`]).
+    #[error("state {field} = {value} cannot be reached by the model (must be {bound})")]
+    UnreachableState {
+        field: &'static str,
+        value: f64,
+        bound: String,
+    },
 }
+
+/// Relative headroom of the bound on `|z|` that [`MrDamper::restore`] accepts: the integrator's
+/// local error (its `rtol` is far smaller) may carry `z` just past the invariant set's edge.
+pub const Z_HEADROOM: f64 = 1e-3;
 
 /// The Spencer-type MR damper of Eq. 4 / Table 1 with its integrator.
 #[derive(Clone, Debug)]
@@ -181,9 +192,37 @@ impl MrDamper {
     }
 
     /// Restores a state from [`MrDamper::state`]. It is not checked here: a state that
-    /// cannot be continued makes the next [`MrDamper::step`] fail with a named field.
+    /// cannot be continued makes the next [`MrDamper::step`] fail with a named field. A state
+    /// from outside (a restored FMU state) goes through [`MrDamper::restore`].
     pub fn set_state(&mut self, s: DamperState) {
         self.state = s;
+    }
+
+    /// Restores `s` if the model can reach it with these parameters, else names the first field
+    /// that it cannot and leaves the damper unchanged: every value finite, both step sizes
+    /// positive, `i_eff` in `[0, i_max]`, and `|z|ⁿ ≤ A/(γ+β)` (the invariant set of Eq. 4's
+    /// third line, `DamperParams::validate`), with [`Z_HEADROOM`] for the integrator's error.
+    pub fn restore(&mut self, s: DamperState) -> Result<(), StepError> {
+        s.check()?;
+        let p = &self.params;
+        let z_max = (p.a / (p.gamma + p.beta)).powf(1.0 / p.n) * (1.0 + Z_HEADROOM);
+        let unreachable = |field, value, bound: String| StepError::UnreachableState {
+            field,
+            value,
+            bound,
+        };
+        if s.z.abs() > z_max {
+            return Err(unreachable("z", s.z, format!("|z| <= {z_max} mm")));
+        }
+        if !(0.0..=p.i_max).contains(&s.i_eff) {
+            return Err(unreachable(
+                "i_eff",
+                s.i_eff,
+                format!("in [0, {}] A", p.i_max),
+            ));
+        }
+        self.state = s;
+        Ok(())
     }
 
     /// Equilibrium start at stroke `x` \[m\]: `y = x`, `z = 0`, `i_eff = clamp(i_cmd)`, no

@@ -189,3 +189,97 @@ proptest! {
         }
     }
 }
+
+/// Every state a hard excitation visits (strokes at 1.3 m/s, steps up to 20 ms, the current
+/// switching between its bounds) is one that `restore` accepts: `Z_HEADROOM` covers the
+/// integrator's overshoot of the invariant set.
+#[test]
+fn restore_accepts_every_visited_state() {
+    for h in [1e-4, 1e-3, 5e-3, 2e-2] {
+        let mut d = damper(P);
+        let mut probe = damper(P);
+        d.initialize(0.0, 0.0);
+        let mut z_peak = 0.0_f64;
+        for k in 0..(4.0 / h) as usize {
+            let t = k as f64 * h;
+            let w = 2.0 * std::f64::consts::PI * 10.0;
+            let (x, v) = (0.02 * (w * t).sin(), 0.02 * w * (w * t).cos());
+            let i = if (t * 7.0) as usize % 2 == 0 {
+                0.0
+            } else {
+                P.i_max
+            };
+            d.step(x, v, i, h).expect("step");
+            z_peak = z_peak.max(d.state().z.abs());
+            probe
+                .restore(d.state().clone())
+                .unwrap_or_else(|e| panic!("h = {h}, step {k}: {e}"));
+        }
+        let z_edge = (P.a / (P.gamma + P.beta)).powf(1.0 / P.n);
+        assert!(
+            z_peak > 0.9 * z_edge,
+            "h = {h}: z never neared its bound ({z_peak} of {z_edge})"
+        );
+    }
+}
+
+#[test]
+fn restore_refuses_unreachable_states_and_keeps_the_old_one() {
+    let z_edge = (P.a / (P.gamma + P.beta)).powf(1.0 / P.n);
+    let mut d = damper(P);
+    d.initialize(0.01, 1.0);
+    let before = d.state().clone();
+    let cases = [
+        (
+            "z",
+            DamperState {
+                z: 2.0 * z_edge,
+                ..before.clone()
+            },
+        ),
+        (
+            "z",
+            DamperState {
+                z: -1e300,
+                ..before.clone()
+            },
+        ),
+        (
+            "i_eff",
+            DamperState {
+                i_eff: P.i_max * 1.5,
+                ..before.clone()
+            },
+        ),
+        (
+            "i_eff",
+            DamperState {
+                i_eff: -0.1,
+                ..before.clone()
+            },
+        ),
+        (
+            "y",
+            DamperState {
+                y: f64::NAN,
+                ..before.clone()
+            },
+        ),
+    ];
+    for (field, s) in cases {
+        let e = d.restore(s).expect_err(field).to_string();
+        assert!(e.contains(field), "{field}: {e}");
+        assert_eq!(
+            *d.state(),
+            before,
+            "{field}: a refused state changed the damper"
+        );
+    }
+    let edge = DamperState {
+        z: -z_edge,
+        ..before
+    };
+    d.restore(edge.clone())
+        .expect("the invariant set's edge is reachable");
+    assert_eq!(*d.state(), edge);
+}

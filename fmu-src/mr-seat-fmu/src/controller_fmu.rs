@@ -407,8 +407,9 @@ pub struct ControllerFmu {
     h: f64,
     /// A sample evaluated for the feedthrough outputs but not yet committed by `fmi2DoStep`.
     pending: Option<Pending>,
-    /// The parameters as written and the `inverse_model` the controller was built with.
-    built_from: (ControllerParams, String),
+    /// The parameters as written and the `inverse_model` `controller` was built with (`None`: the
+    /// placeholder before initialisation).
+    built_from: Option<(ControllerParams, String)>,
 }
 
 /// The controller stepped ahead for a sample: what `fmi2DoStep` commits if the sample and the step
@@ -506,25 +507,38 @@ impl ControllerFmu {
     }
 }
 
+/// An FMU state: the controller's, and whether it was the placeholder's (saved before
+/// initialisation), so that restoring it rebuilds the right controller.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+pub struct SavedState {
+    placeholder: bool,
+    controller: ControllerState,
+}
+
+/// The controller an instance runs before initialisation ends: passive, no trained model.
+fn placeholder() -> Result<SeatController, ConfigError> {
+    let passive = ControllerParams::with(Preset::None, Strategy::PassiveSoft);
+    SeatController::new(passive, None).map_err(|e| ConfigError::general(e.to_string()))
+}
+
 impl Model for ControllerFmu {
-    type State = ControllerState;
+    type State = SavedState;
 
     fn info() -> &'static ModelInfo {
         &TABLE.info
     }
 
-    fn instantiate(ctx: &InstanceContext, v: &Values) -> Result<Self, ConfigError> {
+    fn instantiate(ctx: &InstanceContext, _: &Values) -> Result<Self, ConfigError> {
         // The trained model is read when initialisation ends, after the parameters are known.
-        let passive = ControllerParams::with(Preset::None, Strategy::PassiveSoft);
         Ok(ControllerFmu {
             resources: ctx.resource_dir.clone(),
-            controller: SeatController::new(passive, None).map_err(|e| e.to_string())?,
+            controller: placeholder()?,
             warned: false,
             fallbacks: 0,
             falling_back: false,
             h: TABLE.info.default_experiment.step_size,
             pending: None,
-            built_from: (written(v)?, inverse_model(v).to_owned()),
+            built_from: None,
         })
     }
 
@@ -535,13 +549,13 @@ impl Model for ControllerFmu {
         log: &mut dyn Log,
     ) -> Result<(), ConfigError> {
         self.controller = Self::build(v, self.resources.as_deref())?;
-        self.built_from = (written(v)?, inverse_model(v).to_owned());
+        let written = written(v)?;
+        self.built_from = Some((written, inverse_model(v).to_owned()));
         self.pending = None;
         let p = *self.controller.params();
         for s in &TABLE.in_use {
             s.write(v, (s.row.get)(&p));
         }
-        let written = self.built_from.0;
         for s in TABLE.in_use.iter() {
             let (w, used) = ((s.row.get)(&written), (s.row.get)(&p));
             if w != used && w != s.row.start() {
@@ -608,23 +622,34 @@ impl Model for ControllerFmu {
         Ok(outcome)
     }
 
-    fn state(&self) -> ControllerState {
-        match &self.pending {
+    fn state(&self) -> SavedState {
+        let controller = match &self.pending {
             Some(p) => p.committed.clone(),
             None => self.controller.state(),
+        };
+        SavedState {
+            placeholder: self.built_from.is_none(),
+            controller,
         }
     }
 
-    fn set_state(&mut self, s: ControllerState, v: &Values) -> Result<(), ConfigError> {
+    fn set_state(&mut self, s: SavedState, v: &Values) -> Result<(), ConfigError> {
         self.pending = None;
         // A state saved under another configuration (e.g. in another instance) brings its own.
-        let now = (written(v)?, inverse_model(v).to_owned());
-        if now != self.built_from {
-            self.controller = Self::build(v, self.resources.as_deref())?;
+        let now = if s.placeholder {
+            None
+        } else {
+            Some((written(v)?, inverse_model(v).to_owned()))
+        };
+        if self.built_from != now {
+            self.controller = match now {
+                None => placeholder()?,
+                Some(_) => Self::build(v, self.resources.as_deref())?,
+            };
             self.built_from = now;
         }
         self.controller
-            .set_state(s)
+            .set_state(s.controller)
             .map_err(|e| ConfigError::general(e.to_string()))
     }
 }

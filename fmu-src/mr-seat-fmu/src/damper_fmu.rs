@@ -319,7 +319,9 @@ impl Model for DamperFmu {
 
     fn set_state(&mut self, s: DamperFmuState, _: &Values) -> Result<(), ConfigError> {
         let mut damper = MrDamper::new(s.params, s.settings).map_err(|e| config_error(&e))?;
-        damper.set_state(s.state);
+        damper
+            .restore(s.state)
+            .map_err(|e| ConfigError::general(e.to_string()))?;
         self.damper = damper;
         Ok(())
     }

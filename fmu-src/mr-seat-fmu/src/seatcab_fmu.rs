@@ -268,6 +268,7 @@ impl Model for SeatCabFmu {
     }
 
     fn set_state(&mut self, s: SeatCabFmuState, _: &Values) -> Result<(), ConfigError> {
+        s.plant.check()?;
         let same_road = self.road.as_ref().map(|(r, _)| *r) == s.road;
         let mut fmu = if same_road {
             SeatCabFmu {

@@ -22,6 +22,21 @@ pub struct PlantState {
 }
 
 impl PlantState {
+    /// The first value that is not finite, by name. The plant is linear, so every finite state
+    /// is one some road and force history reaches: finiteness is the whole bound.
+    pub fn check(&self) -> Result<(), String> {
+        const X: [&str; 6] = ["z_b", "z_s", "z_c", "dz_b", "dz_s", "dz_c"];
+        let named = X.iter().zip(self.x).chain([
+            (&"z0", self.z0),
+            (&"z0_dot", self.z0_dot),
+            (&"force", self.force),
+        ]);
+        match named.into_iter().find(|(_, v)| !v.is_finite()) {
+            Some((name, v)) => Err(format!("state {name} = {v} is not finite")),
+            None => Ok(()),
+        }
+    }
+
     pub const REST: PlantState = PlantState {
         x: [0.0; 6],
         z0: 0.0,

@@ -208,7 +208,11 @@ impl SeatController {
     /// out-of-range value is refused, naming it, and the controller is unchanged.
     pub fn set_state(&mut self, s: ControllerState) -> Result<(), StateError> {
         check_state(&s, self.params.i_max, self.law.memory_len())?;
-        self.model.set_state(s.damper.clone());
+        let mut model = self.model.clone();
+        model
+            .restore(s.damper.clone())
+            .map_err(StateError::Damper)?;
+        self.model = model;
         self.state = s;
         Ok(())
     }

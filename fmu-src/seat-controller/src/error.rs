@@ -45,6 +45,9 @@ pub enum StateError {
         value: f64,
         requirement: &'static str,
     },
+    /// The controller's damper model cannot reach its part of the state.
+    #[error("{0} (the controller's damper model)")]
+    Damper(mr_damper::StepError),
 }
 
 /// Something a step survived, for the caller to log (once per burst) and report as a

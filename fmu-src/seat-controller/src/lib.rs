@@ -54,7 +54,7 @@ pub const INVERSE_INPUTS: usize = 4;
 pub use choice::{Choice, Item};
 pub use error::{ControllerError, StateError, StepError, Warning};
 pub use params::{
-    ControllerParams, KalmanParams, Kind, LqrParams, Paper, Param, ParamError, Preset, ROWS,
-    Reference, SENSOR_MODES, SensingParams, Sensors, TUNED, row,
+    ControllerParams, DEFAULT_STRATEGY, KalmanParams, Kind, LqrParams, Paper, Param, ParamError,
+    Preset, ROWS, Reference, SENSOR_MODES, SensingParams, Sensors, TUNED, row,
 };
 pub use strategy::{Facts, Family, STRATEGIES, Strategy};

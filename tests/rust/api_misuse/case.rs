@@ -37,11 +37,16 @@ pub(crate) struct Variant {
 pub(crate) struct Foreign {
     /// A live FMU state of another instance of the same model, in stepComplete at 3 ms.
     pub(crate) other_instance_state: fmi2FMUstate,
-    /// A live FMU state of the other model, and its serialized form.
-    pub(crate) other_model_state: fmi2FMUstate,
-    pub(crate) other_model_bytes: Vec<u8>,
+    /// A live FMU state of each other packed model, and its serialized form, in the order of
+    /// `fmus()` without this one.
+    pub(crate) other_models: Vec<OtherModel>,
     /// Zeroed memory: a pointer to something that is not an FMU object.
     pub(crate) garbage: Vec<u64>,
+}
+
+pub(crate) struct OtherModel {
+    pub(crate) state: fmi2FMUstate,
+    pub(crate) bytes: Vec<u8>,
 }
 
 /// One call: a fresh instance in `phase`.
@@ -96,25 +101,36 @@ pub(crate) fn enter<'a>(fmu: &'a Fmu, name: &str, phase: Phase) -> (Instance<'a>
         }
         assert_eq!(t, T_RUNNING);
     }
-    match phase {
-        Phase::StepFailed if fmu.id == "MRDamper" => fail_damper_step(&i, t),
-        Phase::Terminated => i.ok(i.terminate(), "fmi2Terminate"),
-        Phase::StepFailed | Phase::Error => i.force_phase(phase),
+    match (phase, facts(fmu.id).failing_step) {
+        (Phase::StepFailed, Some(failing)) => fail_step(&i, t, &failing),
+        (Phase::Terminated, _) => i.ok(i.terminate(), "fmi2Terminate"),
+        (Phase::StepFailed | Phase::Error, _) => i.force_phase(phase),
         _ => {}
     }
     assert_eq!(i.phase(), phase, "{name}");
     (i, t)
 }
 
-/// A legal step MRDamper cannot complete: 1 km/s through Eq. 4 for 1 s (see the module docs).
-pub(crate) fn fail_damper_step(i: &Instance, t: f64) {
-    let v = i.fmu.vr("stroke_velocity");
-    i.ok(i.set_real(&[v], &[1e3]), "stroke_velocity = 1 km/s");
-    let s = i.step(t, 1.0);
-    assert_eq!(s, DISCARD, "{}: {}", status_name(s), i.last_message());
+/// A legal step the model cannot complete (`integration_tests::FACTS`; see the module docs).
+pub(crate) fn fail_step(i: &Instance, t: f64, failing: &FailingStep) {
+    let v = i.fmu.vr(failing.input);
+    i.ok(
+        i.set_real(&[v], &[failing.value]),
+        &format!("{} = {}", failing.input, failing.value),
+    );
+    let s = i.step(t, failing.h);
+    assert_eq!(
+        s,
+        DISCARD,
+        "{}: {}: {}",
+        i.fmu.id,
+        status_name(s),
+        i.last_message()
+    );
     assert!(
-        i.last_message().contains("substeps"),
-        "{}",
+        i.last_message().contains(failing.message),
+        "{}: {}",
+        i.fmu.id,
         i.last_message()
     );
 }
@@ -144,30 +160,42 @@ pub(crate) fn still_works(i: &Instance) {
     assert!(i.outputs().iter().all(|x| x.is_finite()));
 }
 
-/// Objects of another instance and of the other model, for the calls that take them.
+/// Objects of another instance and of every other model, for the calls that take them.
 pub(crate) struct Others<'a> {
     pub(crate) same_model: Instance<'a>,
-    pub(crate) other_model: Instance<'a>,
+    pub(crate) other_models: Vec<Instance<'a>>,
     pub(crate) foreign: Foreign,
 }
 
 impl<'a> Others<'a> {
-    pub(crate) fn new(fmu: &'a Fmu, other: &'a Fmu) -> Others<'a> {
+    /// `others`: every packed FMU but `fmu`.
+    pub(crate) fn new(fmu: &'a Fmu, others: &'a [Fmu]) -> Others<'a> {
         let same_model = fmu.running(&format!("{}-other-instance", fmu.id), |_| {});
         for k in 0..3 {
             same_model.ok(same_model.step(k as f64 * H, H), "fmi2DoStep");
         }
-        let other_model = other.running(&format!("{}-other-model", fmu.id), |_| {});
-        let other_model_state = other_model.get_state();
+        let other_models: Vec<Instance> = others
+            .iter()
+            .map(|o| o.running(&format!("{}-other-model-{}", fmu.id, o.id), |_| {}))
+            .collect();
+        let states = other_models
+            .iter()
+            .map(|i| {
+                let state = i.get_state();
+                OtherModel {
+                    state,
+                    bytes: i.serialize(state),
+                }
+            })
+            .collect();
         Others {
             foreign: Foreign {
                 other_instance_state: same_model.get_state(),
-                other_model_bytes: other_model.serialize(other_model_state),
-                other_model_state,
+                other_models: states,
                 garbage: vec![0u64; 1 << 13],
             },
             same_model,
-            other_model,
+            other_models,
         }
     }
 }
@@ -176,6 +204,8 @@ impl Drop for Others<'_> {
     fn drop(&mut self) {
         let f = &mut self.foreign;
         self.same_model.free_state(&mut f.other_instance_state);
-        self.other_model.free_state(&mut f.other_model_state);
+        for (i, o) in self.other_models.iter().zip(&mut f.other_models) {
+            i.free_state(&mut o.state);
+        }
     }
 }

@@ -1,21 +1,25 @@
-//! The FMI 2.0 Co-Simulation state machine through the C ABI of both FMUs: every function that
-//! takes an instance, called in every state an instance can reach, with valid and invalid
-//! arguments; the status must be the one the standard's state table and the function's
-//! definition require, the state afterwards the one the standard defines, and the instance must
-//! still initialise and step afterwards. Then the instance-free functions, fmi2Instantiate's
-//! refusals, and the states the models never enter through the API.
+//! The FMI 2.0 Co-Simulation state machine through the C ABI of every packed FMU
+//! (`integration_tests::fmus`): every function that takes an instance, called in every state an
+//! instance can reach, with valid and invalid arguments (among them a state of each other model);
+//! the status must be the one the standard's state table and the function's definition require,
+//! the state afterwards the one the standard defines, and the instance must still initialise and
+//! step afterwards. Then the instance-free functions, fmi2Instantiate's refusals and every model
+//! through every FMU's copy of the binary, and the states the models never enter through the API.
 //!
 //! How each state is reached:
 //! - instantiated, initializationMode, stepComplete, terminated: the ordinary calling sequence.
-//! - stepFailed: MRDamper through a legal but extreme input (a stroke velocity of 1 km/s makes
-//!   Eq. 4 so stiff that a 1 s step exhausts the integrator's substep budget → fmi2Discard).
-//!   SeatController cannot fail a step: its model only refuses a non-positive step, which the
-//!   runtime refuses first with fmi2Error, and every other failure is a held sample with
-//!   fmi2Warning. Its stepFailed is reached through a serialized state of its own, forged to say
-//!   stepFailed (checksum recomputed), restored with fmi2SetFMUstate.
-//! - error: neither model ever reports a model error (`ModelError::Error`), and argument errors
-//!   leave the state unchanged by design (README: "nothing is changed and the instance stays
-//!   usable"), so error is reached the same way, through a forged state of the instance itself.
+//! - stepFailed: through a legal but extreme input where the model can fail a step
+//!   (`integration_tests::FACTS`: MRDamper, a stroke velocity of 1 km/s makes Eq. 4 so stiff that
+//!   a 1 s step exhausts the integrator's substep budget → fmi2Discard). The other models cannot
+//!   fail a step (SeatController only refuses a non-positive step, which the runtime refuses
+//!   first with fmi2Error, and holds its sample with fmi2Warning otherwise; SeatCab's exact step
+//!   fails only past its generated road, with fmi2Error). Their stepFailed is reached through a
+//!   serialized state of their own, forged to say stepFailed (checksum recomputed), restored
+//!   with fmi2SetFMUstate.
+//! - error: argument errors leave the state unchanged by design (README: "nothing is changed and
+//!   the instance stays usable"), and only SeatCab reports a model error (`ModelError::Error`, a
+//!   step past its generated road), so error is reached the same way for every FMU, through a
+//!   forged state of the instance itself.
 //! - fatal: only a panic caught at the ABI boundary enters it; a forged fatal state is refused
 //!   (tested below). Not reachable otherwise, so its column is not in the matrix.
 //! - stepInProgress and stepCanceled: never (canRunAsynchronuously = false).
@@ -36,7 +40,7 @@ use abi::{
     CStrings, DISCARD, ERROR, Fmu, H, Instance, OK, Phase, Status, Ty, WARNING, status_name,
 };
 use fmi::fmi2::binding::{self as sys, fmi2FMUstate};
-use integration_tests::{Raw, messages};
+use integration_tests::{FailingStep, Raw, facts, fmus, messages};
 
 use calls::*;
 use case::*;
@@ -44,16 +48,25 @@ use matrix::run_matrix;
 use state_table::*;
 use variants::variants;
 
+/// The matrix of every packed FMU, each in its own thread.
 #[test]
-fn state_table_matrix_mr_damper() {
-    let t = run_matrix("MRDamper", "SeatController");
-    assert!(t.calls > 6 * 31 && t.refused_by_state > 0, "{t:?}");
-}
-
-#[test]
-fn state_table_matrix_seat_controller() {
-    let t = run_matrix("SeatController", "MRDamper");
-    assert!(t.calls > 6 * 31 && t.refused_by_state > 0, "{t:?}");
+fn state_table_matrix() {
+    let ids = fmus();
+    std::thread::scope(|s| {
+        let handles: Vec<_> = ids
+            .iter()
+            .map(|&id| (id, s.spawn(move || run_matrix(id))))
+            .collect();
+        for (id, h) in handles {
+            match h.join() {
+                Ok(t) => assert!(t.calls > 6 * 31 && t.refused_by_state > 0, "{id}: {t:?}"),
+                Err(panic) => {
+                    eprintln!("the matrix of {id} failed");
+                    std::panic::resume_unwind(panic)
+                }
+            }
+        }
+    });
 }
 
 /// NULL and a pointer to no instance are refused by every function that takes an instance.
@@ -62,7 +75,13 @@ fn state_table_matrix_seat_controller() {
 /// "freed" (a crash or a double free).
 #[test]
 fn no_instance() {
-    let fmu = Fmu::load("MRDamper");
+    for fmu in Fmu::all() {
+        no_instance_through(&fmu);
+    }
+}
+
+/// `no_instance` through one FMU's copy of the binary.
+fn no_instance_through(fmu: &Fmu) {
     let garbage = vec![0u64; 1 << 13];
     let l = fmu.lib();
     let mut calls = 0;
@@ -105,20 +124,29 @@ fn no_instance() {
         };
         assert_eq!(statuses.len(), 30);
         for (k, s) in statuses.iter().enumerate() {
-            assert_eq!(*s, ERROR, "call {k} with instance {c:?}");
+            assert_eq!(*s, ERROR, "{}: call {k} with instance {c:?}", fmu.id);
         }
         assert!(s.is_null(), "no state was made");
         calls += statuses.len();
     }
     unsafe { l.fmi2FreeInstance(null_mut()) };
-    println!("no instance: {} calls refused", calls + 1);
+    println!("no instance: {} calls refused by {}", calls + 1, fmu.id);
 }
 
 #[test]
 fn instance_free_functions_and_instantiate() {
-    let damper = Fmu::load("MRDamper");
-    let controller = Fmu::load("SeatController");
-    let l = damper.lib();
+    let all = Fmu::all();
+    for fmu in &all {
+        instantiate_through(fmu, &all);
+    }
+}
+
+/// The instance-free functions and fmi2Instantiate through `fmu`'s copy of the binary: the
+/// refusals, every model of `all` by its GUID, and every model without a usable resource
+/// location.
+fn instantiate_through(fmu: &Fmu, all: &[Fmu]) {
+    let id = fmu.id;
+    let l = fmu.lib();
     unsafe {
         let platform = std::ffi::CStr::from_ptr(l.fmi2GetTypesPlatform());
         assert_eq!(platform.to_bytes(), b"default");
@@ -136,8 +164,13 @@ fn instance_free_functions_and_instantiate() {
         unsafe { l.fmi2Instantiate(p, kind, guid, resources, cb, 0, 0) }
     };
     let cs = sys::fmi2Type_fmi2CoSimulation;
-    let guid = damper.raw.guid.as_ptr();
-    let res = damper.raw.resources.as_ptr();
+    let guid = fmu.raw.guid.as_ptr();
+    let res = fmu.raw.resources.as_ptr();
+    let (model_exchange, unknown, null_guid) = (
+        format!("{id}-model-exchange"),
+        format!("{id}-unknown-guid"),
+        format!("{id}-null-guid"),
+    );
     let refusals: [(
         &str,
         sys::fmi2Type,
@@ -146,68 +179,139 @@ fn instance_free_functions_and_instantiate() {
         &str,
     ); 5] = [
         (
-            "model-exchange",
+            &model_exchange,
             sys::fmi2Type_fmi2ModelExchange,
             guid,
             &cb,
             "Co-Simulation only",
         ),
         (
-            "unknown-guid",
+            &unknown,
             cs,
             c"{00000000-0000-0000-0000-000000000000}".as_ptr(),
             &cb,
             "unknown fmuGUID",
         ),
-        ("null-guid", cs, null(), &cb, "fmuGUID is NULL"),
+        (&null_guid, cs, null(), &cb, "fmuGUID is NULL"),
         ("", cs, guid, &cb, "instanceName is NULL or empty"),
         ("<NULL>", cs, guid, &cb, "instanceName is NULL or empty"),
     ];
     for (name, kind, g, cbp, reason) in refusals {
-        assert!(inst(name, kind, g, res, cbp).is_null(), "{name}");
+        assert!(inst(name, kind, g, res, cbp).is_null(), "{id}: {name}");
         let logged = if name == "<NULL>" { "" } else { name };
         let m = messages(logged).pop().unwrap_or_default();
-        assert!(m.contains(reason), "{name}: '{m}' lacks '{reason}'");
+        assert!(m.contains(reason), "{id}: {name}: '{m}' lacks '{reason}'");
     }
     // No callbacks, or no logger: refused silently (there is nowhere to log).
-    assert!(inst("no-callbacks", cs, guid, res, null()).is_null());
+    assert!(inst(&format!("{id}-no-callbacks"), cs, guid, res, null()).is_null());
     let no_logger = sys::fmi2CallbackFunctions {
         logger: None,
         ..Raw::callbacks()
     };
-    assert!(inst("no-logger", cs, guid, res, &no_logger).is_null());
+    assert!(inst(&format!("{id}-no-logger"), cs, guid, res, &no_logger).is_null());
 
-    // The controller's GUID through the damper's copy of the binary gives a controller
-    // (one binary serves both, picked by GUID): it has the Integer `strategy`.
-    let c = inst(
-        "controller-by-guid",
-        cs,
-        controller.raw.guid.as_ptr(),
-        controller.raw.resources.as_ptr(),
-        &cb,
-    );
-    assert!(!c.is_null());
-    let mut strategy = 0;
-    let strategy_vr = controller.vr("strategy");
-    unsafe {
-        assert_eq!(l.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(l.fmi2EnterInitializationMode(c), OK);
-        assert_eq!(l.fmi2GetInteger(c, &strategy_vr, 1, &mut strategy), OK);
-        l.fmi2FreeInstance(c);
+    // One binary serves every model, picked by GUID: each model's GUID through this FMU's copy
+    // of the binary gives an instance of that model (its FMU state names that GUID) that
+    // initialises and steps.
+    for other in all {
+        let name = format!("{}-by-guid-through-{id}", other.id);
+        let c = inst(
+            &name,
+            cs,
+            other.raw.guid.as_ptr(),
+            other.raw.resources.as_ptr(),
+            &cb,
+        );
+        assert!(!c.is_null(), "{name}: {:?}", messages(&name));
+        let ok = |s: Status, what: &str| {
+            assert_eq!(s, OK, "{name}: {what}: {:?}", messages(&name).pop());
+        };
+        unsafe {
+            ok(l.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), "setup");
+            ok(l.fmi2EnterInitializationMode(c), "enter");
+            ok(l.fmi2ExitInitializationMode(c), "exit");
+            ok(l.fmi2DoStep(c, 0.0, H, 1), "step");
+            let mut state = null_mut();
+            ok(l.fmi2GetFMUstate(c, &mut state), "fmi2GetFMUstate");
+            let mut n = 0usize;
+            ok(l.fmi2SerializedFMUstateSize(c, state, &mut n), "size");
+            let mut bytes = vec![0u8; n];
+            ok(
+                l.fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr().cast(), n),
+                "serialize",
+            );
+            ok(l.fmi2FreeFMUstate(c, &mut state), "fmi2FreeFMUstate");
+            assert_eq!(
+                abi::serialized_guid(&bytes).as_bytes(),
+                other.raw.guid.to_bytes(),
+                "{name}: an instance of {}",
+                other.id
+            );
+            l.fmi2FreeInstance(c);
+        }
     }
+
+    // No usable resource location: every model instantiates; one whose FMU packs no resources
+    // also initialises (the controller's strategies that need them: below).
+    for resources in [null(), c"http://example.invalid/resources".as_ptr()] {
+        let name = format!("{id}-no-resources");
+        let c = inst(&name, cs, guid, resources, &cb);
+        assert!(!c.is_null(), "{name}: {:?}", messages(&name));
+        if packed_resources(id).is_empty() {
+            unsafe {
+                assert_eq!(l.fmi2EnterInitializationMode(c), OK, "{name}");
+                assert_eq!(l.fmi2ExitInitializationMode(c), OK, "{name}");
+                assert_eq!(l.fmi2DoStep(c, 0.0, H, 1), OK, "{name}");
+            }
+        }
+        unsafe { l.fmi2FreeInstance(c) };
+    }
+}
+
+/// The files under `resources/` of the packed FMU `id`.
+fn packed_resources(id: &str) -> Vec<String> {
+    let file = std::fs::File::open(integration_tests::fmu_path(id)).unwrap();
+    let zip = zip::ZipArchive::new(file).unwrap();
+    zip.file_names()
+        .filter(|n| n.starts_with("resources/") && !n.ends_with('/'))
+        .map(str::to_owned)
+        .collect()
+}
+
+/// Without a usable resource location the controller's ANFIS strategies fail to initialise with
+/// the reason; its exact inverse (strategy 6) does not need one.
+#[test]
+fn controller_strategies_without_resources() {
+    let controller = Fmu::load("SeatController");
+    let l = controller.lib();
+    let cb = Raw::callbacks();
+    let strategy_vr = controller.vr("strategy");
     // Its start value: the default strategy.
+    let i = controller.running("controller-default-strategy", |_| {});
+    let mut strategy = 0;
+    unsafe {
+        i.ok(
+            l.fmi2GetInteger(i.c, &strategy_vr, 1, &mut strategy),
+            "fmi2GetInteger",
+        );
+    }
     let tuned = seat_controller::ControllerParams::start();
     assert_eq!(strategy, seat_controller::Choice::code(tuned.strategy));
-
-    // No usable resource location: the damper needs none; the controller's ANFIS strategies
-    // fail to initialise with the reason, its exact inverse (strategy 6) does not need one.
     for resources in [null(), c"http://example.invalid/resources".as_ptr()] {
-        let d = inst("no-resources-damper", cs, guid, resources, &cb);
-        assert!(!d.is_null());
-        unsafe { l.fmi2FreeInstance(d) };
         for (strategy, expect) in [(5, ERROR), (6, OK)] {
             let name = format!("no-resources-controller-{strategy}");
-            let c = inst(&name, cs, controller.raw.guid.as_ptr(), resources, &cb);
+            let n = CString::new(name.as_str()).unwrap();
+            let c = unsafe {
+                l.fmi2Instantiate(
+                    n.as_ptr(),
+                    sys::fmi2Type_fmi2CoSimulation,
+                    controller.raw.guid.as_ptr(),
+                    resources,
+                    &cb,
+                    0,
+                    0,
+                )
+            };
             assert!(!c.is_null());
             unsafe {
                 assert_eq!(l.fmi2SetInteger(c, &strategy_vr, 1, &strategy), OK);
@@ -230,7 +334,7 @@ fn instance_free_functions_and_instantiate() {
 /// A refused set call changes nothing, even when only its last value is wrong.
 #[test]
 fn refused_set_calls_change_nothing() {
-    for id in ["MRDamper", "SeatController"] {
+    for id in fmus() {
         let fmu = Fmu::load(id);
         let i = fmu.running(&format!("{id}-atomic"), |_| {});
         let inputs = fmu.inputs();
@@ -254,7 +358,7 @@ fn refused_set_calls_change_nothing() {
 /// ones and inputs also in stepComplete.
 #[test]
 fn fixed_and_tunable_parameters_after_initialization() {
-    for id in ["MRDamper", "SeatController"] {
+    for id in fmus() {
         let fmu = Fmu::load(id);
         let i = fmu.running(&format!("{id}-parameters"), |_| {});
         for var in fmu.of_type(Ty::Real).filter(|v| v.start.is_some()) {
@@ -281,7 +385,7 @@ fn fixed_and_tunable_parameters_after_initialization() {
 /// fatal deserializes (the bytes are intact) but fmi2SetFMUstate refuses it.
 #[test]
 fn fatal_cannot_be_restored() {
-    for id in ["MRDamper", "SeatController"] {
+    for id in fmus() {
         let fmu = Fmu::load(id);
         let i = fmu.running(&format!("{id}-fatal"), |_| {});
         let forged = abi::forge_phase(&i.snapshot(), Phase::Fatal);
@@ -295,16 +399,26 @@ fn fatal_cannot_be_restored() {
     }
 }
 
-/// MRDamper's stepFailed, as the standard describes it: the time stays at the last successful
-/// communication point, outputs can be read, and fmi2SetFMUstate, fmi2Terminate or fmi2Reset
-/// lead on.
+/// stepFailed as the standard describes it, for every FMU that can fail a step
+/// (`integration_tests::FACTS`): the time stays at the last successful communication point,
+/// outputs can be read, and fmi2SetFMUstate, fmi2Terminate or fmi2Reset lead on.
 #[test]
-fn damper_step_failed_and_recovery() {
-    let fmu = Fmu::load("MRDamper");
-    let i = fmu.running("damper-step-failed", |_| {});
+fn step_failed_and_recovery() {
+    let failing: Vec<(&str, FailingStep)> = fmus()
+        .into_iter()
+        .filter_map(|id| facts(id).failing_step.map(|f| (id, f)))
+        .collect();
+    assert!(!failing.is_empty(), "no FMU can fail a step");
+    for (id, f) in failing {
+        step_failed_and_recovery_of(&Fmu::load(id), &f);
+    }
+}
+
+fn step_failed_and_recovery_of(fmu: &Fmu, failing: &FailingStep) {
+    let i = fmu.running(&format!("{}-step-failed", fmu.id), |_| {});
     i.ok(i.step(0.0, H), "fmi2DoStep");
     let mut good = i.get_state();
-    fail_damper_step(&i, H);
+    fail_step(&i, H, failing);
     assert_eq!(i.phase(), Phase::StepFailed);
     assert_eq!(i.time(), H, "the last successful time is kept");
     assert!(i.outputs().iter().all(|x| x.is_finite()));
@@ -318,7 +432,7 @@ fn damper_step_failed_and_recovery() {
     i.ok(i.set_state(good), "fmi2SetFMUstate");
     assert_eq!(i.phase(), Phase::StepComplete);
     i.ok(i.step(H, H), "fmi2DoStep after the restore");
-    fail_damper_step(&i, 2.0 * H);
+    fail_step(&i, 2.0 * H, failing);
     i.ok(i.terminate(), "fmi2Terminate from stepFailed");
     assert_eq!(i.phase(), Phase::Terminated);
     i.ok(i.free_state(&mut good), "fmi2FreeFMUstate");

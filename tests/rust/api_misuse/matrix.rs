@@ -9,12 +9,19 @@ pub(crate) struct Tally {
     pub(crate) refused_by_state: usize,
 }
 
-pub(crate) fn run_matrix(id: &'static str, other_id: &'static str) -> Tally {
+/// The matrix of the FMU `id`; the calls that take a state of another model get one of each other
+/// packed FMU.
+pub(crate) fn run_matrix(id: &'static str) -> Tally {
     let fmu = Fmu::load(id);
-    let other = Fmu::load(other_id);
+    let other: Vec<Fmu> = fmus()
+        .into_iter()
+        .filter(|o| *o != id)
+        .map(Fmu::load)
+        .collect();
     let table = standard_table();
     let others = Others::new(&fmu, &other);
-    let variants = variants(&fmu, &table);
+    let other_ids: Vec<&'static str> = other.iter().map(|o| o.id).collect();
+    let variants = variants(&fmu, &table, &other_ids);
     let tested: std::collections::HashSet<&str> = variants.iter().map(|v| v.func).collect();
     for func in table.keys() {
         assert!(tested.contains(func), "{func} has no call in the matrix");

@@ -1,6 +1,7 @@
 """`dist/SeatSuspension.ssp` run by three SSP engines and our master on a parameter set it holds
-(`nominal`: ISO 8608 class D, 1 m/s, road seed 0, the controller at its defaults; `paper` and
-`tuned`: the same with the controller's ``preset`` = paper or tuned), each returning the driver
+(`nominal`: ISO 8608 class D, 1 m/s, road seed 0, the controller at its defaults; `paper`: the
+same with the paper's controller, ``strategy`` = adrc_icsa_anfis and ``preset`` = paper; `tuned`:
+the default strategy with ``preset`` = tuned), each returning the driver
 acceleration on the grid ``t_k = k h``:
 
 - ``fmpy``: `fmpy.ssp.simulate_ssp`. It does not apply the SSD's parameter bindings itself, so

@@ -20,8 +20,8 @@ use crate::choice::choice;
 use crate::laws::mpc::MpcParams;
 use crate::strategy::Strategy;
 
-pub(crate) use rows::{real, same};
 pub use rows::{Kind, Paper, Param, ROWS, row};
+pub(crate) use rows::{real, same};
 
 choice! {
     /// Which parameters a preset overrides, and with what.

@@ -8,7 +8,12 @@ mod values;
 
 use super::*;
 
-pub(crate) fn variants(fmu: &Fmu, table: &HashMap<&str, [bool; 6]>) -> Vec<Variant> {
+/// `other_models`: the other packed FMUs, in the order of `Foreign::other_models`.
+pub(crate) fn variants(
+    fmu: &Fmu,
+    table: &HashMap<&str, [bool; 6]>,
+    other_models: &[&'static str],
+) -> Vec<Variant> {
     use After::*;
     use Expect::*;
     let input = fmu.inputs()[0];
@@ -264,7 +269,7 @@ pub(crate) fn variants(fmu: &Fmu, table: &HashMap<&str, [bool; 6]>) -> Vec<Varia
             |c| unsafe { c.lib().fmi2CancelStep(c.c()) },
         ),
     ];
-    v.extend(state::variants());
+    v.extend(state::variants(other_models));
     v.extend(status::variants());
     v.extend(values::variants(fmu, table));
     v

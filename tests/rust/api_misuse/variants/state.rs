@@ -2,10 +2,12 @@
 
 use super::*;
 
-pub(super) fn variants() -> Vec<Variant> {
+/// `other_models`: the other packed FMUs, in the order of `Foreign::other_models`; the calls
+/// that take a state get one of each, refused.
+pub(super) fn variants(other_models: &[&'static str]) -> Vec<Variant> {
     use After::*;
     use Expect::*;
-    vec![
+    let mut v = vec![
         // fmi2GetFMUstate
         variant(
             "fmi2GetFMUstate",
@@ -84,14 +86,6 @@ pub(super) fn variants() -> Vec<Variant> {
             NULL_STATE,
             Same,
             |c| unsafe { c.lib().fmi2SetFMUstate(c.c(), null_mut()) },
-        ),
-        variant(
-            "fmi2SetFMUstate",
-            "a state of the other model",
-            false,
-            ANOTHER_MODEL,
-            Same,
-            |c| unsafe { c.lib().fmi2SetFMUstate(c.c(), c.foreign.other_model_state) },
         ),
         variant(
             "fmi2SetFMUstate",
@@ -189,20 +183,6 @@ pub(super) fn variants() -> Vec<Variant> {
                 }
             },
         ),
-        variant(
-            "fmi2SerializedFMUstateSize",
-            "a state of the other model",
-            false,
-            ANOTHER_MODEL,
-            Same,
-            |c| {
-                let mut n = 0usize;
-                unsafe {
-                    c.lib()
-                        .fmi2SerializedFMUstateSize(c.c(), c.foreign.other_model_state, &mut n)
-                }
-            },
-        ),
         // fmi2SerializeFMUstate
         variant(
             "fmi2SerializeFMUstate",
@@ -254,24 +234,6 @@ pub(super) fn variants() -> Vec<Variant> {
                 }
             },
         ),
-        variant(
-            "fmi2SerializeFMUstate",
-            "a state of the other model",
-            false,
-            ANOTHER_MODEL,
-            Same,
-            |c| {
-                let mut buf = vec![0u8; 1 << 16];
-                unsafe {
-                    c.lib().fmi2SerializeFMUstate(
-                        c.c(),
-                        c.foreign.other_model_state,
-                        buf.as_mut_ptr().cast(),
-                        buf.len(),
-                    )
-                }
-            },
-        ),
         // fmi2DeSerializeFMUstate
         variant(
             "fmi2DeSerializeFMUstate",
@@ -293,17 +255,6 @@ pub(super) fn variants() -> Vec<Variant> {
             |c| {
                 let b = c.own_bytes();
                 deserialize(c, &b, true)
-            },
-        ),
-        variant(
-            "fmi2DeSerializeFMUstate",
-            "the other model's bytes",
-            false,
-            ANOTHER_MODEL,
-            Same,
-            |c| {
-                let b = c.foreign.other_model_bytes.clone();
-                deserialize(c, &b, false)
             },
         ),
         variant(
@@ -363,5 +314,59 @@ pub(super) fn variants() -> Vec<Variant> {
                 }
             },
         ),
-    ]
+    ];
+    for (j, other) in other_models.iter().enumerate() {
+        let state = move |c: &Case| c.foreign.other_models[j].state;
+        v.extend([
+            variant(
+                "fmi2SetFMUstate",
+                &format!("a state of {other}"),
+                false,
+                ANOTHER_MODEL,
+                Same,
+                move |c| unsafe { c.lib().fmi2SetFMUstate(c.c(), state(c)) },
+            ),
+            variant(
+                "fmi2SerializedFMUstateSize",
+                &format!("a state of {other}"),
+                false,
+                ANOTHER_MODEL,
+                Same,
+                move |c| {
+                    let mut n = 0usize;
+                    unsafe { c.lib().fmi2SerializedFMUstateSize(c.c(), state(c), &mut n) }
+                },
+            ),
+            variant(
+                "fmi2SerializeFMUstate",
+                &format!("a state of {other}"),
+                false,
+                ANOTHER_MODEL,
+                Same,
+                move |c| {
+                    let mut buf = vec![0u8; 1 << 16];
+                    unsafe {
+                        c.lib().fmi2SerializeFMUstate(
+                            c.c(),
+                            state(c),
+                            buf.as_mut_ptr().cast(),
+                            buf.len(),
+                        )
+                    }
+                },
+            ),
+            variant(
+                "fmi2DeSerializeFMUstate",
+                &format!("the bytes of a state of {other}"),
+                false,
+                ANOTHER_MODEL,
+                Same,
+                move |c| {
+                    let b = c.foreign.other_models[j].bytes.clone();
+                    deserialize(c, &b, false)
+                },
+            ),
+        ]);
+    }
+    v
 }
