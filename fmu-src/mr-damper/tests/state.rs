@@ -204,7 +204,7 @@ fn restore_accepts_every_visited_state() {
             let t = k as f64 * h;
             let w = 2.0 * std::f64::consts::PI * 10.0;
             let (x, v) = (0.02 * (w * t).sin(), 0.02 * w * (w * t).cos());
-            let i = if (t * 7.0) as usize % 2 == 0 {
+            let i = if ((t * 7.0) as usize).is_multiple_of(2) {
                 0.0
             } else {
                 P.i_max
