@@ -21,7 +21,7 @@ use std::collections::HashMap;
 use std::ffi::CString;
 use std::io::Write;
 use std::ptr::null_mut;
-use std::sync::{Mutex, Once};
+use std::sync::{Mutex, Once, OnceLock};
 use std::thread::ThreadId;
 use std::time::{Duration, Instant};
 
@@ -276,23 +276,37 @@ fn kind(op: &Op) -> &'static str {
     }
 }
 
-fn config() -> Config {
+/// The fixed seed of the regression corpus that every run replays.
+const CORPUS_SEED: u64 = 0x4d52_5345_4154;
+
+/// The runs of a fuzz test: the regression corpus (fixed seed, 256 cases), then an exploring run
+/// with `PROPTEST_RNG_SEED` or a seed drawn now, printed first, and `PROPTEST_CASES` cases (256
+/// unless set). A failure names the seed that reproduces it.
+fn runs() -> [(u64, Config); 2] {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(256);
     let default = Config::default();
-    // A fixed seed keeps the CI run reproducible; PROPTEST_RNG_SEED picks another.
-    let rng_seed = match default.rng_seed {
-        RngSeed::Random => RngSeed::Fixed(0x4d52_5345_4154),
-        seed => seed,
+    static DRAWN: OnceLock<u64> = OnceLock::new();
+    let explore = match default.rng_seed {
+        RngSeed::Fixed(seed) => seed,
+        RngSeed::Random => *DRAWN.get_or_init(|| {
+            let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH);
+            now.map_or(1, |d| d.as_nanos() as u64) ^ u64::from(std::process::id())
+        }),
     };
-    Config {
+    println!("fuzz: exploring seed {explore} (PROPTEST_RNG_SEED={explore} replays it)");
+    let run = |seed, cases| Config {
         cases,
-        rng_seed,
+        rng_seed: RngSeed::Fixed(seed),
         failure_persistence: None,
-        ..default
-    }
+        ..default.clone()
+    };
+    [
+        (CORPUS_SEED, run(CORPUS_SEED, 256)),
+        (explore, run(explore, cases)),
+    ]
 }
 
 /// One instance of each FMU, and the FMU states in the case's slots, each with the index of the
@@ -611,65 +625,66 @@ fn random_call_sequences() {
         .flat_map(|f| [Ty::Real, Ty::Integer, Ty::Boolean, Ty::String].map(|t| f.vr_end(t)))
         .max()
         .unwrap();
-    let mut runner = TestRunner::new(config());
     let case = std::cell::Cell::new(0usize);
     // Per kind of call: how often each status came back (OK, Warning, Discard, Error).
     let tally = std::cell::RefCell::new(std::collections::BTreeMap::<&str, [usize; 4]>::new());
-    runner
-        .run(&program(fmus.len(), vr_end), |(lead_in, prog)| {
-            case.set(case.get() + 1);
-            let mut run = Run {
-                inst: fmus
-                    .iter()
-                    .map(|f| f.instantiate(&format!("fuzz-{}-{}", f.id, case.get())))
-                    .collect(),
-                fmus: &fmus,
-                slots: [None; SLOTS],
-                pool: Vec::new(),
-            };
-            for (i, &n) in run.inst.iter().zip(&lead_in) {
-                if n >= 1 {
-                    i.ok(i.setup(0.0, None), "lead-in");
-                    i.ok(i.enter(), "lead-in");
-                }
-                if n >= 2 {
-                    i.ok(i.exit(), "lead-in");
-                }
-            }
-            for (k, (target, op)) in prog.iter().enumerate() {
-                let call = || {
-                    format!(
-                        "case {}, call {k} ({} {op:?})",
-                        case.get(),
-                        fmus[*target].id
-                    )
+    for (seed, config) in runs() {
+        TestRunner::new(config)
+            .run(&program(fmus.len(), vr_end), |(lead_in, prog)| {
+                case.set(case.get() + 1);
+                let mut run = Run {
+                    inst: fmus
+                        .iter()
+                        .map(|f| f.instantiate(&format!("fuzz-{}-{}", f.id, case.get())))
+                        .collect(),
+                    fmus: &fmus,
+                    slots: [None; SLOTS],
+                    pool: Vec::new(),
                 };
-                let status = watched(call, || run.call(*target, op));
-                if let Some(n) = tally
-                    .borrow_mut()
-                    .entry(kind(op))
-                    .or_default()
-                    .get_mut(status as usize)
-                {
-                    *n += 1;
+                for (i, &n) in run.inst.iter().zip(&lead_in) {
+                    if n >= 1 {
+                        i.ok(i.setup(0.0, None), "lead-in");
+                        i.ok(i.enter(), "lead-in");
+                    }
+                    if n >= 2 {
+                        i.ok(i.exit(), "lead-in");
+                    }
                 }
-                let what = || {
-                    format!(
-                        "call {k} ({} {op:?}) returned {}; last message: {}",
-                        fmus[*target].id,
-                        status_name(status),
-                        run.inst[*target].last_message()
-                    )
-                };
-                accept(status, &what)?;
-                watched(
-                    || format!("{}, reading the outputs", call()),
-                    || run.check_outputs(*target, &what),
-                )?;
-            }
-            Ok(())
-        })
-        .unwrap();
+                for (k, (target, op)) in prog.iter().enumerate() {
+                    let call = || {
+                        format!(
+                            "case {}, call {k} ({} {op:?})",
+                            case.get(),
+                            fmus[*target].id
+                        )
+                    };
+                    let status = watched(call, || run.call(*target, op));
+                    if let Some(n) = tally
+                        .borrow_mut()
+                        .entry(kind(op))
+                        .or_default()
+                        .get_mut(status as usize)
+                    {
+                        *n += 1;
+                    }
+                    let what = || {
+                        format!(
+                            "call {k} ({} {op:?}) returned {}; last message: {}",
+                            fmus[*target].id,
+                            status_name(status),
+                            run.inst[*target].last_message()
+                        )
+                    };
+                    accept(status, &what)?;
+                    watched(
+                        || format!("{}, reading the outputs", call()),
+                        || run.check_outputs(*target, &what),
+                    )?;
+                }
+                Ok(())
+            })
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+    }
     let tally = tally.into_inner();
     let calls: usize = tally.values().flatten().sum();
     println!(
@@ -704,84 +719,153 @@ fn checksummed_edited_states() {
         let header_len = 12 + u16::from_le_bytes([original[10], original[11]]) as usize;
         let outputs = fmu.outputs();
         let restored = std::cell::Cell::new(0usize);
-        let mut runner = TestRunner::new(config());
-        runner
-            .run(&input, |input| {
-                let bytes = match input {
-                    Ok(edits) => abi::with_checksum(original.clone(), |body| {
-                        let n = body.len() - header_len;
-                        for (at, byte) in &edits {
-                            body[header_len + at % n] = *byte;
+        for (seed, config) in runs() {
+            TestRunner::new(config)
+                .run(&input, |input| {
+                    let bytes = match input {
+                        Ok(edits) => abi::with_checksum(original.clone(), |body| {
+                            let n = body.len() - header_len;
+                            for (at, byte) in &edits {
+                                body[header_len + at % n] = *byte;
+                            }
+                        }),
+                        Err(body) => {
+                            let mut b = original[..header_len].to_vec();
+                            b.extend_from_slice(&body);
+                            b.extend_from_slice(&[0; 4]);
+                            abi::with_checksum(b, |_| {})
                         }
-                    }),
-                    Err(body) => {
-                        let mut b = original[..header_len].to_vec();
-                        b.extend_from_slice(&body);
-                        b.extend_from_slice(&[0; 4]);
-                        abi::with_checksum(b, |_| {})
-                    }
-                };
-                let shown = |call: &str| {
-                    let hex: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
-                    format!("{}: {call} of the edited state {hex}", fmu.id)
-                };
-                let (s, mut state) = watched(
-                    || shown("fmi2DeSerializeFMUstate"),
-                    || i.deserialize(&bytes),
-                );
-                accept(s, &|| {
-                    format!("fmi2DeSerializeFMUstate: {}", i.last_message())
-                })?;
-                if s != OK {
-                    return Ok(());
-                }
-                let set = watched(|| shown("fmi2SetFMUstate"), || i.set_state(state));
-                accept(set, &|| format!("fmi2SetFMUstate: {}", i.last_message()))?;
-                i.ok(i.free_state(&mut state), "fmi2FreeFMUstate");
-                if set == OK {
-                    restored.set(restored.get() + 1);
-                    let (g, out) = i.get_real(&outputs);
-                    accept(g, &|| "fmi2GetReal".into())?;
-                    prop_assert!(
-                        g != OK || out.iter().all(|x| x.is_finite()),
-                        "{}: outputs {out:?} read with fmi2OK from a restored edited state",
-                        fmu.id
-                    );
-                    let mut t = f64::NAN;
-                    let lib = i.lib();
-                    let ts = unsafe {
-                        lib.fmi2GetRealStatus(
-                            i.c,
-                            sys::fmi2StatusKind_fmi2LastSuccessfulTime,
-                            &mut t,
-                        )
                     };
-                    if ts == OK {
-                        let step = watched(
-                            || shown("fmi2DoStep after fmi2SetFMUstate"),
-                            || i.step(t, 1e-3),
-                        );
-                        accept(step, &|| format!("fmi2DoStep: {}", i.last_message()))?;
+                    let shown = |call: &str| {
+                        let hex: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
+                        format!("{}: {call} of the edited state {hex}", fmu.id)
+                    };
+                    let (s, mut state) = watched(
+                        || shown("fmi2DeSerializeFMUstate"),
+                        || i.deserialize(&bytes),
+                    );
+                    accept(s, &|| {
+                        format!("fmi2DeSerializeFMUstate: {}", i.last_message())
+                    })?;
+                    if s != OK {
+                        return Ok(());
+                    }
+                    let set = watched(|| shown("fmi2SetFMUstate"), || i.set_state(state));
+                    accept(set, &|| format!("fmi2SetFMUstate: {}", i.last_message()))?;
+                    i.ok(i.free_state(&mut state), "fmi2FreeFMUstate");
+                    if set == OK {
+                        restored.set(restored.get() + 1);
                         let (g, out) = i.get_real(&outputs);
+                        accept(g, &|| "fmi2GetReal".into())?;
                         prop_assert!(
                             g != OK || out.iter().all(|x| x.is_finite()),
-                            "{}: outputs {out:?} after a step from a restored edited state",
+                            "{}: outputs {out:?} read with fmi2OK from a restored edited state",
                             fmu.id
                         );
+                        let mut t = f64::NAN;
+                        let lib = i.lib();
+                        let ts = unsafe {
+                            lib.fmi2GetRealStatus(
+                                i.c,
+                                sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                                &mut t,
+                            )
+                        };
+                        if ts == OK {
+                            let step = watched(
+                                || shown("fmi2DoStep after fmi2SetFMUstate"),
+                                || i.step(t, 1e-3),
+                            );
+                            accept(step, &|| format!("fmi2DoStep: {}", i.last_message()))?;
+                            let (g, out) = i.get_real(&outputs);
+                            prop_assert!(
+                                g != OK || out.iter().all(|x| x.is_finite()),
+                                "{}: outputs {out:?} after a step from a restored edited state",
+                                fmu.id
+                            );
+                        }
                     }
-                }
-                // Back to the original state for the next case.
-                let (s, mut back) = i.deserialize(&original);
-                i.ok(s, "fmi2DeSerializeFMUstate(original)");
-                i.ok(i.set_state(back), "fmi2SetFMUstate(original)");
-                i.ok(i.free_state(&mut back), "fmi2FreeFMUstate");
-                Ok(())
-            })
-            .unwrap();
+                    // Back to the original state for the next case.
+                    let (s, mut back) = i.deserialize(&original);
+                    i.ok(s, "fmi2DeSerializeFMUstate(original)");
+                    i.ok(i.set_state(back), "fmi2SetFMUstate(original)");
+                    i.ok(i.free_state(&mut back), "fmi2FreeFMUstate");
+                    Ok(())
+                })
+                .unwrap_or_else(|e| panic!("{}, seed {seed}: {e}", fmu.id));
+        }
         println!(
             "{}: {} edited states restored by fmi2SetFMUstate",
             fmu.id,
             restored.get()
         );
     }
+}
+
+/// Regression (seed 20261217, shrunk): `preset = paper` with an on-off law commanded the paper's
+/// 3 A while `I_max` read the tuned bound. The bound in use reads 3 and holds.
+#[test]
+fn paper_preset_reads_the_current_bound_it_uses() {
+    let fmu = Fmu::load("SeatController");
+    let i = fmu.running("paper-on-off", |i| {
+        i.set_value("preset", export::ssp::Value::Enumeration("paper"));
+        i.set_value("strategy", export::ssp::Value::Enumeration("skyhook"));
+    });
+    let (s, bound) = i.get_real(&[fmu.vr("I_max_in_use")]);
+    i.ok(s, "fmi2GetReal(I_max_in_use)");
+    assert_eq!(bound, [3.0]);
+    let (inputs, current) = (fmu.inputs(), fmu.vr("current"));
+    let mut peak = 0.0_f64;
+    for k in 0..200 {
+        let t = k as f64 * 1e-3;
+        let wave: Vec<f64> = (0..inputs.len())
+            .map(|n| (40.0 * t + n as f64).sin())
+            .collect();
+        i.ok(i.set_real(&inputs, &wave), "fmi2SetReal(inputs)");
+        i.ok(i.step(t, 1e-3), "fmi2DoStep");
+        let (s, c) = i.get_real(&[current]);
+        i.ok(s, "fmi2GetReal(current)");
+        assert!((0.0..=3.0).contains(&c[0]), "step {k}: current {}", c[0]);
+        peak = peak.max(c[0]);
+    }
+    assert_eq!(peak, 3.0, "the on current is the paper's bound");
+}
+
+/// Regression (seed 20261217, shrunk): an MRDamper state with the Bouc–Wen variable edited far
+/// outside its bound passed the checksum, was restored with fmi2OK and stepped to a force of
+/// −∞. Restoring it is refused, naming `z`, and the instance keeps its state.
+#[test]
+fn edited_unreachable_damper_state_is_refused() {
+    let fmu = Fmu::load("MRDamper");
+    let stroke = 0.0123;
+    let i = fmu.running("edited-z", |i| {
+        i.ok(
+            i.set_real(&[fmu.vr("stroke")], &[stroke]),
+            "fmi2SetReal(stroke)",
+        );
+    });
+    let before = i.outputs();
+    let original = i.snapshot();
+    // At the equilibrium start y (mm) is the stroke and z, the next field of the state, is 0.
+    let at = original
+        .windows(16)
+        .position(|w| {
+            let y = f64::from_le_bytes(w[..8].try_into().unwrap());
+            (y - stroke * 1e3).abs() < 1e-9 && w[8..] == [0; 8]
+        })
+        .expect("y, z in the serialized state");
+    let edited = abi::with_checksum(original.clone(), |b| {
+        b[at + 8..at + 16].copy_from_slice(&1e30_f64.to_le_bytes());
+    });
+    let (s, mut state) = i.deserialize(&edited);
+    if s == OK {
+        let set = i.set_state(state);
+        assert_eq!(set, ERROR, "an unreachable z was restored");
+        i.ok(i.free_state(&mut state), "fmi2FreeFMUstate");
+    } else {
+        assert_eq!(s, ERROR);
+    }
+    let message = i.last_message();
+    assert!(message.contains("z = 1"), "{message}");
+    assert_eq!(i.outputs(), before, "a refused state changed the instance");
 }
