@@ -21,6 +21,7 @@ use seat_cab::PlantParams;
 
 use crate::error::ControllerError;
 use crate::law::{Decision, Law, Memory, Situation};
+use crate::laws::expm::Expm;
 use crate::laws::on_off::clipped_optimal;
 use crate::params::{ControllerParams, LqrParams};
 
@@ -105,7 +106,7 @@ impl Lqr {
             let mut aug = Matrix3::zeros();
             aug.fixed_view_mut::<2, 2>(0, 0).copy_from(&(self.a_d * h));
             aug.fixed_view_mut::<2, 1>(0, 2).copy_from(&(self.b_d * h));
-            let e = aug.exp();
+            let e = aug.expm();
             self.phi = e.fixed_view::<2, 2>(0, 0).into_owned();
             self.gamma = e.fixed_view::<2, 1>(0, 2).into_owned();
             self.h = h;

@@ -5,6 +5,8 @@
 //! ISO 8608 road of waviness 2 (predicted zero, a process noise for the Kalman filter).
 
 use nalgebra::{SMatrix, SVector};
+
+use crate::laws::expm::Expm;
 use seat_cab::PlantParams;
 
 pub(crate) type M6 = SMatrix<f64, 6, 6>;
@@ -57,7 +59,7 @@ impl PlantModel {
         let mut aug = SMatrix::<f64, 7, 7>::zeros();
         aug.fixed_view_mut::<6, 6>(0, 0).copy_from(&(self.a * h));
         aug.fixed_view_mut::<6, 1>(0, 6).copy_from(&(self.b * h));
-        let m = aug.exp();
+        let m = aug.expm();
         (
             m.fixed_view::<6, 6>(0, 0).into_owned(),
             m.fixed_view::<6, 1>(0, 6).into_owned(),
@@ -73,7 +75,7 @@ impl PlantModel {
         m.fixed_view_mut::<6, 6>(0, 6).copy_from(&(g * h));
         m.fixed_view_mut::<6, 6>(6, 6)
             .copy_from(&(self.a.transpose() * h));
-        let e = m.exp();
+        let e = m.expm();
         let phi_t = e.fixed_view::<6, 6>(6, 6).into_owned();
         let q = phi_t.transpose() * e.fixed_view::<6, 6>(0, 6);
         (q + q.transpose()) * 0.5
@@ -99,7 +101,7 @@ mod tests {
         aug.fixed_view_mut::<6, 6>(0, 0).copy_from(&(model.a * h));
         aug.fixed_view_mut::<6, 1>(0, 6).copy_from(&(model.b * h));
         aug.fixed_view_mut::<6, 1>(0, 7).copy_from(&(model.e * h));
-        let m = aug.exp();
+        let m = aug.expm();
         let (phi, gf, ge) = (
             m.fixed_view::<6, 6>(0, 0).into_owned(),
             m.fixed_view::<6, 1>(0, 6).into_owned(),
