@@ -4,12 +4,14 @@
 //! the step; [`Road`] is a seeded ISO 8608 road (the harmonic synthesis of `validation/src/mrseat/roads.py`,
 //! same numbers for the same seed).
 
+mod expm;
 mod fft;
 mod params;
 mod pcg64;
 mod plant;
 mod road;
 
+pub use expm::{Expm, NORM_LIMIT};
 pub use params::{ParamError, PlantParams};
 pub use pcg64::Pcg64;
 pub use plant::{Plant, PlantState, continuous_matrices};

@@ -4,6 +4,7 @@
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
+use crate::expm::Expm;
 use crate::params::{ParamError, PlantParams};
 
 type Mat6 = SMatrix<f64, 6, 6>;
@@ -173,7 +174,7 @@ fn discretise(a: &Mat6, b: &SMatrix<f64, 6, 3>, h: f64) -> StepMap {
     aug.fixed_view_mut::<6, 3>(0, 6).copy_from(b);
     aug.fixed_view_mut::<3, 3>(6, 9)
         .copy_from(&SMatrix::<f64, 3, 3>::identity());
-    let e = (aug * h).exp();
+    let e = (aug * h).expm();
     let phi: Mat6 = e.fixed_view::<6, 6>(0, 0).into();
     let gamma0: SMatrix<f64, 6, 3> = e.fixed_view::<6, 3>(0, 6).into();
     let gamma1: SMatrix<f64, 6, 3> = e.fixed_view::<6, 3>(0, 9).into();

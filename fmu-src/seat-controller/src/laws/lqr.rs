@@ -21,9 +21,9 @@ use seat_cab::PlantParams;
 
 use crate::error::ControllerError;
 use crate::law::{Decision, Law, Memory, Situation};
-use crate::laws::expm::Expm;
 use crate::laws::on_off::clipped_optimal;
 use crate::params::{ControllerParams, LqrParams};
+use seat_cab::Expm;
 
 type M4 = SMatrix<f64, 4, 4>;
 type M8 = SMatrix<f64, 8, 8>;

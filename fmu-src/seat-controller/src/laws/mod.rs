@@ -1,7 +1,6 @@
 //! The control laws, one module each; [`crate::strategy`] says which strategy builds which.
 
 pub(crate) mod adrc;
-pub(crate) mod expm;
 pub(crate) mod lqr;
 pub(crate) mod mpc;
 pub(crate) mod on_off;

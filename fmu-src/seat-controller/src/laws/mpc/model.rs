@@ -6,7 +6,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::laws::expm::Expm;
+use seat_cab::Expm;
 use seat_cab::PlantParams;
 
 pub(crate) type M6 = SMatrix<f64, 6, 6>;

@@ -5,15 +5,15 @@ use nalgebra::SMatrix;
 /// `e^m`, or a matrix of NaN when `‖m‖` exceeds [`NORM_LIMIT`] or is not finite: nalgebra's
 /// scaling and squaring picks its number of squarings from norms of powers of `m` up to the
 /// 10th, and when one overflows it never ends (parameters whose products are huge, e.g. from an
-/// edited FMU state). The NaN then fails the step with the output named.
-pub(crate) trait Expm {
+/// edited FMU state). The NaN then fails the step with the output named. Used by every exact discretisation (the plant, the MPC, the LQR).
+pub trait Expm {
     /// The exponential, guarded.
     fn expm(&self) -> Self;
 }
 
 /// The largest `‖m‖` (Frobenius) exponentiated: its 10th power stays finite. A plant step of
 /// sane parameters has `‖A h‖` below 10³.
-pub(crate) const NORM_LIMIT: f64 = 1e30;
+pub const NORM_LIMIT: f64 = 1e30;
 
 macro_rules! guarded_exp {
     ($($n:literal),*) => {$(
