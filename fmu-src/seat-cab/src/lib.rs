@@ -11,7 +11,7 @@ mod pcg64;
 mod plant;
 mod road;
 
-pub use expm::{Expm, NORM_LIMIT};
+pub use expm::Expm;
 pub use params::{ParamError, PlantParams};
 pub use pcg64::Pcg64;
 pub use plant::{Plant, PlantState, continuous_matrices};
