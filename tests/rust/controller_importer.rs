@@ -47,7 +47,7 @@ fn controller_with(
     c.set_integer(&[vr(import, "strategy")], &[strategy])
         .unwrap();
     for &(n, v) in reals {
-        if n == "mpc_max_iterations" {
+        if n == "mpc_max_iterations" || n == "preset" {
             c.set_integer(&[vr(import, n)], &[v as i32]).unwrap();
         } else {
             c.set_real(&[vr(import, n)], &[v]).unwrap();
@@ -172,6 +172,9 @@ fn integer(import: &Fmi2Import, c: &mut Instance<CS>, name: &str) -> i32 {
 }
 
 const MPC: i32 = 10;
+/// `preset = none`: the fault's setting is used as written (the tuned preset overrides the MPC's
+/// weights and noise intensities).
+const PRESET_NONE: f64 = 2.0;
 
 /// Forces an MPC fault by a parameter: every faulty sample falls back to `sh_add` (counted in
 /// `fallback_count`), one warning names the cause, the damper never gets a non-finite current.
@@ -182,7 +185,7 @@ fn mpc_fault(name: &str, setting: (&str, f64), cause: &str) {
         STRATEGIES.iter().find(|f| f.name == "mpc").map(|f| f.code),
         Some(MPC)
     );
-    let mut c = controller_with(&import, name, MPC, &[setting]);
+    let mut c = controller_with(&import, name, MPC, &[("preset", PRESET_NONE), setting]);
     let mut plant = Plant::new();
     let currents = run(&import, &mut c, &mut plant, 0, 2000);
     assert!(
