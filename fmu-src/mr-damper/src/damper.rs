@@ -200,12 +200,12 @@ impl MrDamper {
 
     /// Restores `s` if the model can reach it with these parameters, else names the first field
     /// that it cannot and leaves the damper unchanged: every value finite, both step sizes
-    /// positive, `i_eff` in `[0, i_max]`, and `|z|ⁿ ≤ A/(γ+β)` (the invariant set of Eq. 4's
-    /// third line, `DamperParams::validate`), with [`Z_HEADROOM`] for the integrator's error.
+    /// positive, `i_eff` in `[0, i_max]`, and `|z|` within [`DamperParams::z_bound`], with
+    /// [`Z_HEADROOM`] for the integrator's error.
     pub fn restore(&mut self, s: DamperState) -> Result<(), StepError> {
         s.check()?;
         let p = &self.params;
-        let z_max = (p.a / (p.gamma + p.beta)).powf(1.0 / p.n) * (1.0 + Z_HEADROOM);
+        let z_max = p.z_bound() * (1.0 + Z_HEADROOM);
         let unreachable = |field, value, bound: String| StepError::UnreachableState {
             field,
             value,

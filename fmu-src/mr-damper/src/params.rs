@@ -111,6 +111,12 @@ pub struct DamperParams {
 }
 
 impl DamperParams {
+    /// Edge of the invariant set of Eq. 4's third line: from `|z| ≤` it `z` never leaves,
+    /// `(A/(γ+β))^(1/n)` \[mm\] (finite for parameters that [`DamperParams::validate`] accepts).
+    pub fn z_bound(&self) -> f64 {
+        (self.a / (self.gamma + self.beta)).powf(1.0 / self.n)
+    }
+
     /// Table 1 of the paper, with the `+` in `c0` (docs/units-and-signs.md), `I_max = 3 A` and no
     /// coil lag.
     pub const PAPER: DamperParams = DamperParams {

@@ -215,7 +215,7 @@ fn restore_accepts_every_visited_state() {
                 .restore(d.state().clone())
                 .unwrap_or_else(|e| panic!("h = {h}, step {k}: {e}"));
         }
-        let z_edge = (P.a / (P.gamma + P.beta)).powf(1.0 / P.n);
+        let z_edge = P.z_bound();
         assert!(
             z_peak > 0.9 * z_edge,
             "h = {h}: z never neared its bound ({z_peak} of {z_edge})"
@@ -225,7 +225,7 @@ fn restore_accepts_every_visited_state() {
 
 #[test]
 fn restore_refuses_unreachable_states_and_keeps_the_old_one() {
-    let z_edge = (P.a / (P.gamma + P.beta)).powf(1.0 / P.n);
+    let z_edge = P.z_bound();
     let mut d = damper(P);
     d.initialize(0.01, 1.0);
     let before = d.state().clone();

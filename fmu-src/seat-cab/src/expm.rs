@@ -1,4 +1,4 @@
-//! The matrix exponential of the exact discretisations, guarded for matrices that are not finite.
+//! The matrix exponential of the exact discretisations, guarded where nalgebra's would not end.
 
 use nalgebra::SMatrix;
 

@@ -208,11 +208,10 @@ impl SeatController {
     /// out-of-range value is refused, naming it, and the controller is unchanged.
     pub fn set_state(&mut self, s: ControllerState) -> Result<(), StateError> {
         check_state(&s, self.params.i_max, self.law.memory_len())?;
-        let mut model = self.model.clone();
-        model
+        // Last check: a refusal leaves the model (and the rest) unchanged.
+        self.model
             .restore(s.damper.clone())
             .map_err(StateError::Damper)?;
-        self.model = model;
         self.state = s;
         Ok(())
     }
