@@ -17,18 +17,31 @@ def _inputs(tmp_path: Path, **kw) -> Inputs:
 def _crosscheck(tmp_path: Path, worst_force: float) -> Path:
     d = tmp_path / "crosscheck"
     d.mkdir()
+    tolerance = 1e-5
+
+    def judged(current: float, force: float, horizon: float | None) -> dict:
+        checked = {"current": current, "force": force}
+        out = {"deviation": checked, "horizon_s": horizon, "checked": checked}
+        if horizon is not None:
+            out["rms_deviation"] = {"current": 3e-4, "force": 2e-5}
+        out["failures"] = [k for k, v in checked.items() if not v <= tolerance]
+        return out
+
     per = {
-        "x_mpc_ideal": {"current": 1e-7, "force": worst_force},
-        "x_skyhook_ideal": {"current": 3e-8, "force": 2e-9},
+        "x_mpc_ideal": judged(1e-7, worst_force, None),
+        "x_skyhook_ideal": judged(3e-8, 2e-9, 3.25),
     }
     (d / "crosscheck.json").write_text(
         json.dumps(
             {
-                "tolerance": 1e-5,
+                "tolerance": tolerance,
+                "twin": 1e-13,
+                "rms_tolerance": 1e-2,
                 "scenarios": list(per),
                 "duration_s": 2.0,
                 "largest_deviation": {"current": 1e-7, "force": worst_force},
                 "per_scenario": per,
+                "failures": {n: v["failures"] for n, v in per.items() if v["failures"]},
                 "wall_s": {"native": 0.1, "fmpy": 3.0},
             }
         )
@@ -42,15 +55,16 @@ def test_the_crosscheck_section_lists_the_subset_and_each_columns_worst(tmp_path
     md = doc.markdown()
     assert "`x_mpc_ideal`, `x_skyhook_ideal`" in md
     assert "| force | 4.00e-06 | x_mpc_ideal |" in md
-    assert "Every column agrees within the tolerance." in md
+    assert "| x_skyhook_ideal | 3.250 | 3.00e-08 | 3.00e-04 |" in md
+    assert "Every scenario agrees within the tolerances." in md
     assert doc.missing == []
 
 
 def test_a_column_beyond_the_tolerance_is_a_missing_part(tmp_path):
     doc = Doc("t")
     crosscheck_section(doc, _inputs(tmp_path, crosscheck=_crosscheck(tmp_path, 3e-3)))
-    assert doc.missing == ["cross-check: column force deviates by 0.003"]
-    assert "**Failed**: force." in doc.markdown()
+    assert doc.missing == ["cross-check: x_mpc_ideal fails in force"]
+    assert "**Failed**: x_mpc_ideal: force." in doc.markdown()
 
 
 def _ceiling(tmp_path: Path, failures: list[str]) -> Path:

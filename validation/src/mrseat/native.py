@@ -16,6 +16,7 @@ import json
 import os
 import subprocess
 import tempfile
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -126,6 +127,12 @@ def run_chunk(
     A run that fails is a ``failed`` `NativeRun`; a chunk the binary refuses (a parameter the
     FMU does not have, a crash) raises `NativeError` with the binary's message."""
     binary = binary_path() if binary is None else binary
+    twice = sorted(n for n, k in Counter(s.name for s in scenarios).items() if k > 1)
+    if twice:
+        # Each run's files and outcome are keyed by its name.
+        raise ValueError(
+            f"scenario names must be unique in a chunk: {', '.join(twice)}"
+        )
     with tempfile.TemporaryDirectory(prefix="mrseat-native-") as tmp:
         work = Path(tmp)
         spec = {
