@@ -16,6 +16,7 @@ pub mod docs;
 pub mod ffi;
 pub mod guid;
 mod instance;
+pub mod library;
 pub mod logger;
 pub mod machine;
 pub mod model;
@@ -402,6 +403,17 @@ macro_rules! export_fmi2 {
                 unsafe { ffi::get_string_status(c, k, v) }
             }
             checked!(fmi2GetStringStatus: fmi2GetStringStatusTYPE);
+
+            /// Frees what the models kept for the library's life when it is unloaded
+            /// (`$crate::library`).
+            extern "C" fn release_at_unload() {
+                // Nothing may unwind out of a finaliser.
+                let _ = std::panic::catch_unwind($crate::library::release);
+            }
+            #[cfg(target_os = "linux")]
+            #[used]
+            #[unsafe(link_section = ".fini_array")]
+            static RELEASE_AT_UNLOAD: extern "C" fn() = release_at_unload;
         }
     };
 }

@@ -16,6 +16,7 @@ use seat_controller::{
     STRATEGIES, SeatController, Strategy,
 };
 
+use fmi2_slave::library::{keep, keep_slice, keep_str};
 use fmi2_slave::{
     BaseType, ConfigError, DefaultExperiment, Experiment, InstanceContext, Item, Log, Model,
     ModelError, ModelInfo, Outcome, SimpleType, Unit, Values, Variable,
@@ -179,11 +180,8 @@ struct Table {
     inverse_model: usize,
 }
 
-static TABLE: LazyLock<Table> = LazyLock::new(table);
-
-fn leak(s: String) -> &'static str {
-    Box::leak(s.into_boxed_str())
-}
+/// Kept until the library is unloaded (`fmi2_slave::library`).
+static TABLE: LazyLock<&'static Table> = LazyLock::new(|| keep(table()));
 
 /// The enumeration type of a row.
 fn simple_type(
@@ -195,22 +193,22 @@ fn simple_type(
         .iter()
         .map(|i| Item::new(i.name, i.code, i.label))
         .collect();
-    Box::leak(Box::new(SimpleType {
+    keep(SimpleType {
         name: type_name,
         description: type_description,
-        items: Box::leak(items.into_boxed_slice()),
-    }))
+        items: keep_slice(items),
+    })
 }
 
 /// The variable of a row (a parameter, or with `in_use` its calculated value in use).
 fn variable(r: &'static Param, next: &mut [u32; 4], in_use: bool) -> (Variable, BaseType) {
     let name = if in_use {
-        leak(format!("{}_in_use", r.name))
+        keep_str(format!("{}_in_use", r.name))
     } else {
         r.name
     };
     let description = if in_use {
-        leak(format!(
+        keep_str(format!(
             "The value of {} in use: as written, or as the preset overrides it",
             r.name
         ))
@@ -219,7 +217,7 @@ fn variable(r: &'static Param, next: &mut [u32; 4], in_use: bool) -> (Variable, 
         if note.is_empty() {
             r.description
         } else {
-            leak(format!("{}. {note}", r.description))
+            keep_str(format!("{}. {note}", r.description))
         }
     };
     let start = r.start();
@@ -329,7 +327,7 @@ fn table() -> Table {
             identifier: "SeatController",
             description: "Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU",
             version: "1.2.0",
-            variables: Box::leak(vars.into_boxed_slice()),
+            variables: keep_slice(vars),
             units: &UNITS,
             default_experiment: DefaultExperiment {
                 start_time: 0.0,
@@ -337,8 +335,8 @@ fn table() -> Table {
                 step_size: 0.001,
                 tolerance: None,
             },
-            documentation_html: leak(crate::controller_doc::html()),
-            resources: Box::leak(files.into_boxed_slice()),
+            documentation_html: keep_str(crate::controller_doc::html()),
+            resources: keep_slice(files),
         },
         params,
         in_use,

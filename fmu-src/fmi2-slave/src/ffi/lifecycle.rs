@@ -82,6 +82,9 @@ pub unsafe fn instantiate(
     let Some(guid) = (unsafe { c_str(guid) }).and_then(|g| g.to_str().ok()) else {
         return refuse(&log, "fmuGUID is NULL or not UTF-8");
     };
+    if crate::library::released() {
+        return refuse(&log, "the library is being unloaded");
+    }
     let result = catch_unwind(AssertUnwindSafe(|| {
         let Some(entry) = models.iter().find(|e| crate::guid::of((e.info)()) == guid) else {
             let known: Vec<String> = models
@@ -113,6 +116,7 @@ pub unsafe fn instantiate(
     }));
     match result {
         Ok(Ok(inst)) => {
+            crate::library::instance_created();
             inst.event(&format!("instantiated ({guid})"));
             Box::into_raw(inst) as sys::fmi2Component
         }
@@ -147,6 +151,7 @@ pub unsafe fn free_instance(c: sys::fmi2Component) {
         // SAFETY: `guarded` found this a live instance (and this call retired it), so it came from
         // `Box::into_raw` in `instantiate` and is freed exactly once.
         drop(unsafe { Box::from_raw(c.cast::<Instance>()) });
+        crate::library::instance_freed();
     }
 }
 

@@ -10,6 +10,8 @@
 
 mod rows;
 
+use std::borrow::Cow;
+
 use mr_damper::DamperParams;
 use mr_damper::check::RangeError;
 use seat_cab::PlantParams;
@@ -270,7 +272,7 @@ impl RangeError for ParamError {
         ParamError::OutOfRange {
             field,
             value,
-            requirement,
+            requirement: requirement.into(),
         }
     }
 }
@@ -293,7 +295,7 @@ pub enum ParamError {
     OutOfRange {
         field: &'static str,
         value: f64,
-        requirement: &'static str,
+        requirement: Cow<'static, str>,
     },
     /// The damper model's parameters are invalid (fields of `damper`, with `I_max`).
     #[error("damper model: {0}")]

@@ -3,6 +3,8 @@
 //! parameter is its field in [`ControllerParams::DEFAULTS`] (the paper's value where the paper
 //! gives one); the tuned value, where there is one, comes from `presets/tuned.json` ([`TUNED`]).
 
+use std::borrow::Cow;
+
 use seat_cab::PlantParams;
 
 use super::{
@@ -141,7 +143,7 @@ impl Param {
                     return Err(ParamError::OutOfRange {
                         field,
                         value,
-                        requirement: "an integer",
+                        requirement: "an integer".into(),
                     });
                 }
                 let outside =
@@ -187,23 +189,14 @@ fn show(p: &Param, v: f64) -> String {
     }
 }
 
-/// The requirement text of inclusive bounds (leaked once per distinct text; a handful exist).
-fn requirement(min: Option<f64>, max: Option<f64>) -> &'static str {
-    use std::sync::Mutex;
-    static TEXTS: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
-    let text = match (min, max) {
-        (Some(lo), Some(hi)) => format!("in [{lo}, {hi}]"),
-        (Some(lo), None) => format!(">= {lo}"),
-        (None, Some(hi)) => format!("<= {hi}"),
-        (None, None) => "finite".to_owned(),
-    };
-    let mut texts = TEXTS.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = texts.iter().find(|t| **t == text) {
-        return t;
+/// The requirement text of inclusive bounds.
+fn requirement(min: Option<f64>, max: Option<f64>) -> Cow<'static, str> {
+    match (min, max) {
+        (Some(lo), Some(hi)) => format!("in [{lo}, {hi}]").into(),
+        (Some(lo), None) => format!(">= {lo}").into(),
+        (None, Some(hi)) => format!("<= {hi}").into(),
+        (None, None) => "finite".into(),
     }
-    let leaked: &'static str = Box::leak(text.into_boxed_str());
-    texts.push(leaked);
-    leaked
 }
 
 /// The row of parameter `name`.
@@ -213,8 +206,20 @@ pub fn row(name: &str) -> Option<&'static Param> {
 
 /// Every controller parameter of the FMU, in the order of its modelDescription: the general ones,
 /// then each law's own.
-pub static ROWS: std::sync::LazyLock<Vec<Param>> =
-    std::sync::LazyLock::new(|| [GENERAL, crate::laws::mpc::ROWS].concat());
+pub static ROWS: [Param; GENERAL.len() + crate::laws::mpc::ROWS.len()] =
+    concat(GENERAL, crate::laws::mpc::ROWS);
+
+/// `a` then `b`, at compile time.
+const fn concat<const N: usize>(a: &[Param], b: &[Param]) -> [Param; N] {
+    assert!(a.len() + b.len() == N);
+    let mut out = [a[0]; N];
+    let mut k = 0;
+    while k < N {
+        out[k] = if k < a.len() { a[k] } else { b[k - a.len()] };
+        k += 1;
+    }
+    out
+}
 
 /// A Real parameter's row, as written under every preset (`.paper(…)` says otherwise).
 pub(crate) const fn real(
