@@ -413,3 +413,23 @@ def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_d
         for run in road["runs"]:
             assert np.isfinite(run["gap_share"])
             assert run["fmu_replay"] >= road["optimum"]
+
+
+def test_the_ceiling_runs_on_the_optimums_road(tmp_path):
+    """The ceiling reads the optimum run's road from its summary: on a shock road the bump is
+    where the optimum's dropped time centred it (full size: 11 s, 3 s dropped, bump at 7 s)."""
+    from mrseat.optimum import ceiling_matrix
+
+    run = tmp_path / "v1_shock_s0"
+    run.mkdir()
+    road = {"class": "D", "speed": 1.0, "seed": 0, "shock": True}
+    road |= {"duration": 11.0, "drop_first": 3.0}
+    (run / "summary.json").write_text(json.dumps({"road": road}))
+    ceiling_road = ceiling_matrix.road_of("v1_shock", 0, tmp_path, 11.0).samples()
+    optimum_road = cli.road_scenario(1.0, 0, "D", True, 11.0, 3.0).samples()
+    np.testing.assert_array_equal(ceiling_road.z0, optimum_road.z0)
+    plain = roads.road_profile("D", 1.0, 11.0, 1.0 / ROAD_STEP, 0)
+    bump = ceiling_road.z0 - plain.z0
+    assert ceiling_road.t[np.argmax(bump)] == pytest.approx(7.0, abs=2e-3)
+    with pytest.raises(ValueError, match="longer than the optimum's road"):
+        ceiling_matrix.road_of("v1_shock", 0, tmp_path, 12.0)

@@ -70,20 +70,30 @@ def _rms_after(signal: np.ndarray, drop: float) -> float:
     return metrics.rms(signal[round(drop / ROAD_STEP) :])
 
 
+def road_scenario(
+    speed: float, seed: int, road_class: str, shock: bool, duration: float, drop: float
+) -> scenarios.Scenario:
+    """The scenario whose road the optimum runs on (a shock road's bump is centred in
+    ``[drop, duration]``)."""
+    return scenarios.Scenario(
+        name="optimum",
+        speed=speed,
+        seed=seed,
+        road_class=road_class,
+        shock=shock,
+        duration=duration,
+        drop_first=drop,
+        road_rate=1.0 / ROAD_STEP,
+        current=0.0,  # a scenario needs a control; its road does not depend on it
+    )
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     args = parse_args(argv)
     start = time.perf_counter()
     key = "wk_rms_driver" if args.objective == "wk" else "rms_driver_acc"
-    scenario = scenarios.Scenario(
-        name="optimum",
-        speed=args.speed,
-        seed=args.seed,
-        road_class=args.road_class,
-        shock=args.shock,
-        duration=args.duration,
-        drop_first=args.drop,
-        road_rate=1.0 / ROAD_STEP,
-        current=0.0,  # a scenario needs a control; its road does not depend on it
+    scenario = road_scenario(
+        args.speed, args.seed, args.road_class, args.shock, args.duration, args.drop
     )
     road = scenario.samples()
     n = round(args.duration / ROAD_STEP)

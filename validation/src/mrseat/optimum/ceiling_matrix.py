@@ -3,8 +3,10 @@
 first seed, beside the full optimum and the best constant current on the same span.
 
 Every road: the preview ``P`` = 0, 50, 100 and 200 ms at the horizon ``H`` = 0.3 s; the horizon
-0.6 and 1 s at ``P`` = 0 on the 1 m/s random road (``--full``: on every road). The span is the
-optimum's span (`SPAN` s), its metric over ``[DROP, SPAN]`` s, as the optimum's; the full
+0.6 and 1 s at ``P`` = 0 on the 1 m/s random road (``--full``: on every road). The road is the
+optimum run's road (read from its ``summary.json``: a shock road's bump sits where the
+optimum's dropped time put it), over the optimum's span (`SPAN` s), its metric over
+``[DROP, SPAN]`` s, as the optimum's; the full
 optimum on that span is its currents (``DIR/<road>_s<seed>/currents.csv``) replayed through
 `MRDamper.fmu`, the best constant current is searched on it again. The longest runs (the longest
 horizon) go first, so that the workers end together.
@@ -33,6 +35,7 @@ from mrseat import bouc_wen_ref, metrics, scenarios
 from mrseat.seat_model import SeatParams
 
 from . import baselines, ceiling
+from .__main__ import road_scenario
 from .matrix import DROP, ROADS
 from .matrix import DURATION as SPAN
 from .model import MM, ROAD_STEP
@@ -71,17 +74,18 @@ def plan(
     return out
 
 
-def road_of(road: str, seed: int, span: float) -> scenarios.Scenario:
-    speed, kind = road[1:].split("_")
-    return scenarios.Scenario(
-        name="ceiling",
-        speed=float(speed),
-        seed=seed,
-        shock=kind == "shock",
-        duration=span,
-        drop_first=0.0,
-        road_rate=1.0 / ROAD_STEP,
-        current=0.0,
+def road_of(road: str, seed: int, optimum: Path, span: float) -> scenarios.Scenario:
+    """The road of the optimum's run ``<road>_s<seed>`` in ``optimum``, as its summary gives it
+    (its duration and dropped time place a shock road's bump), of which the ceiling uses the
+    first ``span`` s."""
+    r = json.loads((optimum / f"{road}_s{seed}" / "summary.json").read_text())["road"]
+    if span > r["duration"]:
+        raise ValueError(
+            f"the ceiling's span {span:g} s is longer than the optimum's road {road} "
+            f"({r['duration']:g} s)"
+        )
+    return road_scenario(
+        r["speed"], r["seed"], r["class"], r["shock"], r["duration"], r["drop_first"]
     )
 
 
@@ -89,9 +93,11 @@ def _rms_after(signal: np.ndarray, drop: float) -> float:
     return metrics.rms(signal[round(drop / ROAD_STEP) :])
 
 
-def solve(run: Run, dist: Path, span: float, drop: float, jit: bool) -> dict:
+def solve(
+    run: Run, dist: Path, optimum: Path, span: float, drop: float, jit: bool
+) -> dict:
     """One ceiling run: its currents' exact and FMU replays over ``[drop, span]``."""
-    road = road_of(run.road, run.seed, span).samples()
+    road = road_of(run.road, run.seed, optimum, span).samples()
     n = round(span / ROAD_STEP)
     road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
     result = ceiling.solve_causal(
@@ -125,7 +131,7 @@ def references(
 ):
     """The full optimum's and the best constant current's rms driver acceleration over
     ``[drop, span]`` of this road."""
-    s = road_of(road, seed, span).samples()
+    s = road_of(road, seed, optimum, span).samples()
     data = np.loadtxt(
         optimum / f"{road}_s{seed}" / "currents.csv", delimiter=",", skiprows=1
     )
@@ -165,7 +171,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     with ProcessPoolExecutor(a.jobs) as pool:
         longest_first = sorted(runs, key=lambda r: -r.horizon)
         futures = {
-            pool.submit(solve, r, a.dist, span, drop, jit): r for r in longest_first
+            pool.submit(solve, r, a.dist, a.optimum, span, drop, jit): r
+            for r in longest_first
         }
         refs = {
             road: pool.submit(references, road, a.seed, a.optimum, a.dist, span, drop)
