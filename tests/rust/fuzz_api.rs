@@ -869,3 +869,52 @@ fn edited_unreachable_damper_state_is_refused() {
     assert!(message.contains("z = 1"), "{message}");
     assert_eq!(i.outputs(), before, "a refused state changed the instance");
 }
+
+/// Regression (seed 31415926, shrunk): five bytes edited in a running SeatCab state (checksum
+/// recomputed, as `checksummed_edited_states` makes them) gave parameters whose exact
+/// discretisation made nalgebra's matrix exponential panic (a singular Padé denominator): the
+/// next fmi2DoStep was fmi2Fatal. The state is refused, or restored and its step refused or
+/// finite; never fmi2Fatal.
+#[test]
+fn seatcab_state_edited_into_a_singular_exponential_is_not_fatal() {
+    let fmu = Fmu::load("SeatCab");
+    let i = fmu.running("SeatCab-edited", |_| {});
+    for k in 0..5 {
+        i.ok(i.step(k as f64 * 1e-3, 1e-3), "fmi2DoStep");
+    }
+    let original = i.snapshot();
+    let header_len = 12 + u16::from_le_bytes([original[10], original[11]]) as usize;
+    let edits: [(usize, u8); 5] = [
+        (12622069762489055213, 5),
+        (17048121792898256143, 89),
+        (1248723475843969646, 76),
+        (10207571718688241895, 70),
+        (16242832341170927306, 242),
+    ];
+    let edited = abi::with_checksum(original, |body| {
+        let n = body.len() - header_len;
+        for (at, byte) in edits {
+            body[header_len + at % n] = byte;
+        }
+    });
+    let (s, mut state) = i.deserialize(&edited);
+    if s != OK {
+        assert_eq!(s, ERROR, "{}", i.last_message());
+        return;
+    }
+    let set = i.set_state(state);
+    i.ok(i.free_state(&mut state), "fmi2FreeFMUstate");
+    if set != OK {
+        assert_eq!(set, ERROR, "{}", i.last_message());
+        return;
+    }
+    let step = i.step(5e-3, 1e-3);
+    assert!(
+        step == OK || step == ERROR,
+        "fmi2DoStep {step}: {}",
+        i.last_message()
+    );
+    if step == OK {
+        assert!(i.outputs().iter().all(|x| x.is_finite()));
+    }
+}
