@@ -8,6 +8,7 @@ with our fmpy master, the engines' refusals of a broken copy are reported with t
 each engine either applies a chosen parameter set or refuses it with the reason.
 """
 
+import io
 import shutil
 import zipfile
 from pathlib import Path
@@ -118,11 +119,20 @@ def test_every_value_is_bound_as_its_variables_type(ssp):
     assert {"Real", "Integer", "Boolean", "Enumeration"} <= seen_types
     nominal = ssp_engines.parameter_set(ssp, "nominal")
     assert nominal[("SeatCab", "road_class")] == ssp_engines.Value("Enumeration", "D")
-    for name in ("paper", "tuned"):
+    # paper: the paper's controller (ICSA-ANFIS-ADRC) at its reading; tuned: the FMU's default
+    # strategy (its start value) at the tuned values.
+    with zipfile.ZipFile(ssp) as z:
+        md = read_model_description(io.BytesIO(z.read("resources/SeatController.fmu")))
+    strategy = next(v for v in md.modelVariables if v.name == "strategy")
+    default = next(
+        i.name for i in strategy.declaredType.items if i.value == strategy.start
+    )
+    for name, chosen in (("paper", "adrc_icsa_anfis"), ("tuned", default)):
         values = ssp_engines.parameter_set(ssp, name)
         extra = {k: v for k, v in values.items() if nominal.get(k) != v}
         assert extra == {
-            ("SeatController", "preset"): ssp_engines.Value("Enumeration", name)
+            ("SeatController", "preset"): ssp_engines.Value("Enumeration", name),
+            ("SeatController", "strategy"): ssp_engines.Value("Enumeration", chosen),
         }
 
 
