@@ -7,8 +7,9 @@
 //! iterate (the MPC). Targets: glue within 100 ns of the floor; the MPC's step through the ABI at
 //! most 20 µs on average and 200 µs at worst (the largest single step is printed).
 //!
-//! `cargo run --release -p integration-tests --example controller_abi_bench [-- --quick]` (after
-//! packing the FMUs; `--quick` only checks that it runs).
+//! `cargo run --release -p integration-tests --example controller_abi_bench [-- --quick]
+//! [--strategy NAME]` (after packing the FMUs; `--quick` only checks that it runs, `--strategy`
+//! runs one strategy, e.g. under `perf record`).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -150,7 +151,17 @@ fn main() {
         "floor: SetReal + GetReal + DoStep {:.1} ns; target: glue (through FMI - direct) <= floor + 100 ns",
         low.total()
     );
-    for strategy in Strategy::ALL.iter().copied().filter(|s| s.code() >= 2) {
+    let only = std::env::args().skip_while(|a| a != "--strategy").nth(1);
+    let chosen: Vec<Strategy> = Strategy::ALL
+        .iter()
+        .copied()
+        .filter(|s| s.code() >= 2 && only.as_deref().is_none_or(|o| o == s.item().name))
+        .collect();
+    assert!(
+        !chosen.is_empty(),
+        "--strategy {only:?} is not a strategy with a law (try sh_add, mpc, ...)"
+    );
+    for strategy in chosen {
         let model = strategy.uses_anfis().then(|| model.clone());
         let label = strategy.item().name;
         // Interleaved, so that a change of machine speed hits both alike.

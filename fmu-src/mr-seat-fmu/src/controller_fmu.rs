@@ -410,12 +410,11 @@ pub struct ControllerFmu {
     built_from: Option<(ControllerParams, String)>,
 }
 
-/// The controller stepped ahead for a sample: what `fmi2DoStep` commits if the sample and the step
-/// size are still the same, or rolls back.
+/// The controller stepped ahead for a sample (from its checkpoint): what `fmi2DoStep` commits if
+/// the sample and the step size are still the same, or rolls back.
 struct Pending {
     sample: [u64; 6],
     h: f64,
-    committed: ControllerState,
     output: Output,
 }
 
@@ -433,9 +432,8 @@ fn bits(m: &Measurements) -> [u64; 6] {
 impl ControllerFmu {
     /// Undo a feedthrough evaluation that was not committed.
     fn roll_back(&mut self) {
-        if let Some(p) = self.pending.take() {
-            // The state came from this controller a moment ago, so it is valid.
-            let _ = self.controller.set_state(p.committed);
+        if self.pending.take().is_some() {
+            self.controller.roll_back();
         }
     }
 
@@ -581,7 +579,7 @@ impl Model for ControllerFmu {
         // The command for the present sample, stepped ahead; fmi2DoStep commits or rolls it back.
         self.roll_back();
         let m = measurements(v);
-        let committed = self.controller.state();
+        self.controller.checkpoint();
         let output = self
             .controller
             .step(&m, self.h)
@@ -590,7 +588,6 @@ impl Model for ControllerFmu {
         self.pending = Some(Pending {
             sample: bits(&m),
             h: self.h,
-            committed,
             output,
         });
         Ok(Outcome::Ok)
@@ -604,25 +601,30 @@ impl Model for ControllerFmu {
         log: &mut dyn Log,
     ) -> Result<Outcome, ModelError> {
         let m = measurements(v);
+        let sample = bits(&m);
+        // Bit for bit, without a call to memcmp.
+        let same = |p: &Pending| p.sample.iter().zip(&sample).all(|(a, b)| a == b) && p.h == h;
         let o = match self.pending.take() {
-            Some(p) if p.sample == bits(&m) && p.h == h => p.output,
+            // Its outputs are written already.
+            Some(p) if same(&p) => p.output,
             p => {
                 self.pending = p;
                 self.roll_back();
-                self.controller
+                let o = self
+                    .controller
                     .step(&m, h)
-                    .map_err(|e| ModelError::Discard(e.to_string()))?
+                    .map_err(|e| ModelError::Discard(e.to_string()))?;
+                self.write_outputs(v, &o);
+                o
             }
         };
         self.h = h;
-        let outcome = self.report(&o, log);
-        self.write_outputs(v, &o);
-        Ok(outcome)
+        Ok(self.report(&o, log))
     }
 
     fn state(&self) -> SavedState {
         let controller = match &self.pending {
-            Some(p) => p.committed.clone(),
+            Some(_) => self.controller.checkpointed(),
             None => self.controller.state(),
         };
         SavedState {

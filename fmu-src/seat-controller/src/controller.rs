@@ -89,6 +89,32 @@ pub struct ControllerState {
     warnings: u64,
 }
 
+impl ControllerState {
+    /// Becomes a copy of `other`; the law's memory by its used prefix.
+    fn copy_from(&mut self, other: &ControllerState) {
+        let ControllerState {
+            estimates,
+            elapsed,
+            current,
+            force_demand,
+            force_command,
+            damper,
+            law,
+            fallbacks,
+            warnings,
+        } = other;
+        self.estimates = *estimates;
+        self.elapsed = *elapsed;
+        self.current = *current;
+        self.force_demand = *force_demand;
+        self.force_command = *force_command;
+        self.damper.clone_from(damper);
+        self.law.copy_from(law);
+        self.fallbacks = *fallbacks;
+        self.warnings = *warnings;
+    }
+}
+
 /// The controller of the SeatController FMU (the paper's Sect. 4, Fig. 10).
 ///
 /// One [`SeatController::step`] per communication point `t_k`, with the measurements at
@@ -125,6 +151,10 @@ pub struct SeatController {
     /// Bounds for the limiter, quasi-static forces and, for a law that asks for it, the model copy.
     model: MrDamper,
     state: ControllerState,
+    /// Saved by [`SeatController::checkpoint`] (allocated once, copied into by prefix).
+    checkpoint: ControllerState,
+    /// The law's memory before its decision, put back when the step's result is not finite.
+    law_before: Memory,
 }
 
 impl SeatController {
@@ -165,6 +195,8 @@ impl SeatController {
             adrc: Adrc::new((params.k_p, params.k_d), params.disturbance_gain, b0),
             law,
             model,
+            checkpoint: state.clone(),
+            law_before: state.law,
             state,
         })
     }
@@ -201,6 +233,25 @@ impl SeatController {
             damper: self.model.state().clone(),
             ..self.state.clone()
         }
+    }
+
+    /// Saves the present state (and the damper-model copy's) for [`SeatController::roll_back`]:
+    /// a step taken ahead that may be undone. Cheaper than [`SeatController::state`] (no
+    /// allocation, the law's memory copied by its used prefix).
+    pub fn checkpoint(&mut self) {
+        self.checkpoint.copy_from(&self.state);
+        self.checkpoint.damper.clone_from(self.model.state());
+    }
+
+    /// Back to the last [`SeatController::checkpoint`].
+    pub fn roll_back(&mut self) {
+        self.state.copy_from(&self.checkpoint);
+        self.model.set_state(self.checkpoint.damper.clone());
+    }
+
+    /// The state of the last [`SeatController::checkpoint`], as [`SeatController::state`] gives it.
+    pub fn checkpointed(&self) -> ControllerState {
+        self.checkpoint.clone()
     }
 
     /// Restores a snapshot from [`SeatController::state`] (possibly of another instance with
@@ -265,7 +316,7 @@ impl SeatController {
             saved_model = Some(self.model.state().clone());
             warning = self.advance_model(x);
         }
-        let mut memory = self.state.law;
+        self.law_before.copy_from(&self.state.law);
         let accelerations = match self.params.sensing.sensors {
             Sensors::Ideal => [m.seat_acceleration, 0.0],
             Sensors::Realistic => {
@@ -291,7 +342,7 @@ impl SeatController {
             previous_current: self.state.current,
             damper: &self.model,
         };
-        let decision = self.law.decide(&situation, &mut memory);
+        let decision = self.law.decide(&situation, &mut self.state.law);
 
         let finite = |s: &[f64]| s.iter().all(|v| v.is_finite());
         let results = [
@@ -300,7 +351,7 @@ impl SeatController {
                 observation.values().all(|(_, v)| v.is_finite()),
             ),
             ("the LESO state", finite(&z)),
-            ("the law's state", finite(memory.values())),
+            ("the law's state", finite(self.state.law.values())),
             ("the washout reference", reference.0.is_finite()),
             ("the force command", command.is_finite()),
             ("the force demand", decision.demand.is_finite()),
@@ -310,6 +361,7 @@ impl SeatController {
             if let Some(saved) = saved_model {
                 self.model.set_state(saved);
             }
+            self.state.law.copy_from(&self.law_before);
             return self.hold(h, Warning::NonFiniteResult { quantity });
         }
         let current = decision.current.clamp(0.0, self.params.i_max);
@@ -324,7 +376,6 @@ impl SeatController {
         self.state.current = current;
         self.state.force_demand = decision.demand;
         self.state.force_command = command;
-        self.state.law = memory;
         self.state.fallbacks += u64::from(decision.fallback.is_some());
         self.state.warnings += u64::from(warning.is_some());
         Output {

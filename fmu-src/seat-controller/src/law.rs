@@ -158,6 +158,12 @@ impl Memory {
     pub(crate) fn values_mut(&mut self) -> &mut [f64] {
         &mut self.values[..self.len]
     }
+
+    /// Becomes a copy of `other`, copying its used prefix only (a whole copy moves every value).
+    pub(crate) fn copy_from(&mut self, other: &Memory) {
+        self.values[..other.len].copy_from_slice(other.values());
+        self.len = other.len;
+    }
 }
 
 impl Serialize for Memory {

@@ -289,6 +289,34 @@ fn save_and_restore_continue_bit_exactly() {
 }
 
 #[test]
+fn a_step_rolled_back_to_its_checkpoint_is_as_if_never_taken() {
+    // Every strategy, the MPC (its memory is the longest) and the exact inverse (its damper copy)
+    // among them; the sample stepped ahead is another than the one committed.
+    for strategy in Strategy::ALL.iter().copied() {
+        let p = written(Preset::Tuned, strategy);
+        let (mut a, mut b) = (controller(p), controller(p));
+        let mut t = 0.0;
+        for k in 0..400 {
+            let (m, h) = (motion(t), step_size(k));
+            if k % 7 == 3 {
+                b.checkpoint();
+                let odd = Measurements {
+                    seat_acceleration: m.seat_acceleration + 3.0,
+                    stroke_velocity: -m.stroke_velocity,
+                    ..m
+                };
+                b.step(&odd, h).unwrap();
+                assert_eq!(b.checkpointed(), a.state(), "{strategy:?} at step {k}");
+                b.roll_back();
+                assert_eq!(b.state(), a.state(), "{strategy:?} at step {k}");
+            }
+            assert_eq!(a.step(&m, h).unwrap(), b.step(&m, h).unwrap());
+            t += h;
+        }
+    }
+}
+
+#[test]
 fn corrupt_states_are_refused_by_name() {
     let mut c = controller(params(6));
     all_outputs(&mut c, 0..10);
