@@ -229,8 +229,7 @@ const PLAN: usize = 43;
 #[derive(Clone, Debug)]
 struct Horizon {
     n: usize,
-    /// `½ FᵀHF + (G s + r) ᵀF` is the cost (row-major `n × n` and `n × 6`).
-    hessian: Vec<f64>,
+    /// `½ FᵀHF + (G s + r) ᵀF` is the cost: `G` (`n × 6`) here, `H` in the QP solver.
     gradient: DMatrix<f64>,
     /// Stroke and stroke velocity at the start of interval `j`: `x_j = X s + Xu F` (likewise `v`).
     x_of_s: DMatrix<f64>,
@@ -240,7 +239,8 @@ struct Horizon {
 }
 
 impl Horizon {
-    fn new(model: &PlantModel, p: &ControllerParams) -> Result<Self, ControllerError> {
+    /// The prediction and the cost's Hessian `H` (row-major `n × n`).
+    fn new(model: &PlantModel, p: &ControllerParams) -> Result<(Self, Vec<f64>), ControllerError> {
         let m = &p.mpc;
         let n = ((m.horizon / m.interval).round() as usize).clamp(1, MAX_INTERVALS);
         let (phi, gamma) = model.discrete(m.interval);
@@ -289,15 +289,15 @@ impl Horizon {
                 hessian[a * n + b] = h[(a, b)];
             }
         }
-        Ok(Horizon {
+        let horizon = Horizon {
             n,
-            hessian,
             gradient: g,
             x_of_s,
             x_of_u,
             v_of_s,
             v_of_u,
-        })
+        };
+        Ok((horizon, hessian))
     }
 }
 
@@ -371,7 +371,7 @@ pub(crate) fn build(
     model: Option<Anfis>,
 ) -> Result<Box<dyn Law>, ControllerError> {
     let plant = PlantModel::new(&p.plant);
-    let horizon = Horizon::new(&plant, p)?;
+    let (horizon, hessian) = Horizon::new(&plant, p)?;
     let n = horizon.n;
     let model = if model_file(p).is_some() {
         Some(model.ok_or(ControllerError::MissingInverse {
@@ -382,7 +382,7 @@ pub(crate) fn build(
     };
     Ok(Box::new(Mpc {
         model: plant,
-        qp: BoxQp::new(n),
+        qp: BoxQp::new(n, hessian),
         inverse: Inverse::of(p, model),
         fallback: OnOff::ShAdd {
             crossover: p.sh_add_crossover,
@@ -488,8 +488,8 @@ impl Mpc {
         }
         self.linear[0] -= 2.0 * r_rate * previous;
         let scale = self
-            .horizon
-            .hessian
+            .qp
+            .hessian()
             .iter()
             .step_by(n + 1)
             .fold(0.0f64, |a, &d| a.max(d));
@@ -500,14 +500,7 @@ impl Mpc {
         for _ in 0..2 {
             self.bands(s, s0);
             self.qp
-                .solve(
-                    &self.horizon.hessian,
-                    &self.linear,
-                    &self.lo,
-                    &self.hi,
-                    &mut self.plan,
-                    settings,
-                )
+                .solve(&self.linear, &self.lo, &self.hi, &mut self.plan, settings)
                 .map_err(|e| match e {
                     QpFailure::IterationCap => Fallback::IterationCap,
                     QpFailure::Numerical => Fallback::Numerical,

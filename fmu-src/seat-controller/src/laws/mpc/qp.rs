@@ -2,7 +2,9 @@
 //! (Bertsekas 1982): the variables at a bound whose gradient pushes outward are held there, a
 //! Newton step on the others (Cholesky of their block of `H`), then a projected Armijo line search.
 //! For a strictly convex `H` the active set settles in a few iterations from a warm start; every
-//! buffer is allocated at construction, so [`BoxQp::solve`] does not allocate.
+//! buffer is allocated at construction, so [`BoxQp::solve`] does not allocate. The solver owns `H`,
+//! so the factor of a free block is reused while the free set stays the same (often from one warm
+//! started solve to the next).
 
 /// Why a solve did not return a solution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,8 +21,16 @@ pub(crate) enum QpFailure {
 #[derive(Clone, Debug)]
 pub(crate) struct BoxQp {
     n: usize,
-    /// Row-major `n × n` scratch: the Cholesky factor of the free block.
+    /// `H`, row-major `n × n`.
+    h: Vec<f64>,
+    /// Row-major `n × n` scratch: the Cholesky factor of the free block of the variables
+    /// `factored` (when `factored_valid`).
     chol: Vec<f64>,
+    factored: Vec<usize>,
+    factored_valid: bool,
+    /// `H u` at the iterate and at the line search's trial point.
+    hu: Vec<f64>,
+    hu_trial: Vec<f64>,
     grad: Vec<f64>,
     step: Vec<f64>,
     trial: Vec<f64>,
@@ -37,10 +47,22 @@ pub(crate) struct Settings {
 }
 
 impl BoxQp {
-    pub fn new(n: usize) -> Self {
+    /// The solver of problems with the Hessian `h` (row-major `n × n`, symmetric positive definite).
+    pub fn new(n: usize, h: Vec<f64>) -> Self {
+        assert_eq!(
+            h.len(),
+            n * n,
+            "the Hessian of {n} variables has {} entries",
+            n * n
+        );
         BoxQp {
             n,
+            h,
             chol: vec![0.0; n * n],
+            factored: Vec::with_capacity(n),
+            factored_valid: false,
+            hu: vec![0.0; n],
+            hu_trial: vec![0.0; n],
             grad: vec![0.0; n],
             step: vec![0.0; n],
             trial: vec![0.0; n],
@@ -49,20 +71,39 @@ impl BoxQp {
         }
     }
 
-    /// `½ uᵀHu + cᵀu`.
-    fn objective(&self, h: &[f64], c: &[f64], u: &[f64]) -> f64 {
-        let n = self.n;
+    /// `hu = H u` into `hu`, and returns `½ uᵀHu + cᵀu` (the gradient `c + H u` follows from
+    /// `hu`, so an accepted trial point's product serves the next iteration).
+    fn objective(n: usize, h: &[f64], c: &[f64], u: &[f64], hu: &mut [f64]) -> f64 {
         let mut f = 0.0;
         for i in 0..n {
-            let hu: f64 = (0..n).map(|j| h[i * n + j] * u[j]).sum();
-            f += u[i] * (0.5 * hu + c[i]);
+            hu[i] = (0..n).map(|j| h[i * n + j] * u[j]).sum();
+            f += u[i] * (0.5 * hu[i] + c[i]);
         }
         f
     }
 
-    /// Solves in place from the warm start `u` (row-major `h`, symmetric positive definite);
-    /// returns the iterations used. On failure `u` is unspecified.
+    pub fn hessian(&self) -> &[f64] {
+        &self.h
+    }
+
+    /// Solves in place from the warm start `u`; returns the iterations used. On failure `u` is
+    /// unspecified.
     pub fn solve(
+        &mut self,
+        c: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+        u: &mut [f64],
+        settings: Settings,
+    ) -> Result<usize, QpFailure> {
+        // Lent to the iteration, which borrows the workspace mutably (taking a Vec allocates nothing).
+        let h = std::mem::take(&mut self.h);
+        let result = self.solve_with(&h, c, lo, hi, u, settings);
+        self.h = h;
+        result
+    }
+
+    fn solve_with(
         &mut self,
         h: &[f64],
         c: &[f64],
@@ -72,7 +113,7 @@ impl BoxQp {
         settings: Settings,
     ) -> Result<usize, QpFailure> {
         let n = self.n;
-        debug_assert!(h.len() == n * n && c.len() == n && lo.len() == n && hi.len() == n);
+        debug_assert!(c.len() == n && lo.len() == n && hi.len() == n);
         if lo
             .iter()
             .zip(hi)
@@ -83,10 +124,10 @@ impl BoxQp {
         for ((x, l), h) in u.iter_mut().zip(lo).zip(hi) {
             *x = x.clamp(*l, *h);
         }
-        let mut f = self.objective(h, c, u);
+        let mut f = Self::objective(n, h, c, u, &mut self.hu);
         for iteration in 0..settings.max_iterations {
-            for i in 0..n {
-                self.grad[i] = c[i] + (0..n).map(|j| h[i * n + j] * u[j]).sum::<f64>();
+            for ((g, c), hu) in self.grad.iter_mut().zip(c).zip(&self.hu) {
+                *g = c + hu;
             }
             // The projected gradient: zero where a bound blocks the descent direction.
             let width = |i: usize| 1e-12 * (1.0 + lo[i].abs().max(hi[i].abs()));
@@ -114,10 +155,11 @@ impl BoxQp {
                 for i in 0..n {
                     self.trial[i] = (u[i] + alpha * self.step[i]).clamp(lo[i], hi[i]);
                 }
-                let ft = self.objective(h, c, &self.trial);
+                let ft = Self::objective(n, h, c, &self.trial, &mut self.hu_trial);
                 let decrease: f64 = (0..n).map(|i| self.grad[i] * (u[i] - self.trial[i])).sum();
                 if ft <= f - 1e-4 * decrease || alpha < 1e-10 {
                     u.copy_from_slice(&self.trial);
+                    std::mem::swap(&mut self.hu, &mut self.hu_trial);
                     f = ft;
                     break;
                 }
@@ -127,11 +169,12 @@ impl BoxQp {
         Err(QpFailure::IterationCap)
     }
 
-    /// `step` = the Newton step on the free variables (`H_FF d = −g_F`), 0 on the others.
-    fn newton_step(&mut self, h: &[f64]) -> Result<(), QpFailure> {
+    /// The Cholesky factor of `H_FF` (the free set `free`) into the leading `m × m` of `chol`
+    /// (row-major, lower); remembered as the factor of that free set when it succeeds.
+    fn factor(&mut self, h: &[f64]) -> Result<(), QpFailure> {
         let n = self.n;
         let m = self.free.len();
-        // Cholesky of H_FF into the leading m × m of `chol` (row-major, lower).
+        self.factored_valid = false;
         for a in 0..m {
             for b in 0..=a {
                 let mut s = h[self.free[a] * n + self.free[b]];
@@ -147,6 +190,19 @@ impl BoxQp {
                     self.chol[a * n + b] = s / self.chol[b * n + b];
                 }
             }
+        }
+        self.factored.clear();
+        self.factored.extend_from_slice(&self.free);
+        self.factored_valid = true;
+        Ok(())
+    }
+
+    /// `step` = the Newton step on the free variables (`H_FF d = −g_F`), 0 on the others.
+    fn newton_step(&mut self, h: &[f64]) -> Result<(), QpFailure> {
+        let n = self.n;
+        let m = self.free.len();
+        if !(self.factored_valid && self.factored == self.free) {
+            self.factor(h)?;
         }
         // Forward then backward substitution.
         for a in 0..m {
@@ -260,9 +316,9 @@ mod tests {
             let n = 1 + trial % 6;
             let (h, c, lo, hi) = random_problem(&mut rng, n);
             let exact = brute_force(n, &h, &c, &lo, &hi);
-            let mut qp = BoxQp::new(n);
+            let mut qp = BoxQp::new(n, h);
             let mut u = vec![0.0; n];
-            qp.solve(&h, &c, &lo, &hi, &mut u, settings)
+            qp.solve(&c, &lo, &hi, &mut u, settings)
                 .unwrap_or_else(|e| panic!("trial {trial}: {e:?}"));
             for (a, b) in u.iter().zip(&exact) {
                 assert!((a - b).abs() < 1e-7, "trial {trial}: {u:?} vs {exact:?}");
@@ -272,20 +328,19 @@ mod tests {
 
     #[test]
     fn failures_are_reported() {
-        let mut qp = BoxQp::new(2);
         let settings = Settings {
             max_iterations: 20,
             tolerance: 1e-12,
         };
-        let h = [1.0, 0.0, 0.0, 1.0];
+        let h = vec![1.0, 0.0, 0.0, 1.0];
+        let mut qp = BoxQp::new(2, h.clone());
         let mut u = [0.0, 0.0];
         assert_eq!(
-            qp.solve(&h, &[1.0, 1.0], &[0.0, 1.0], &[1.0, 0.0], &mut u, settings),
+            qp.solve(&[1.0, 1.0], &[0.0, 1.0], &[1.0, 0.0], &mut u, settings),
             Err(QpFailure::Infeasible)
         );
         assert_eq!(
             qp.solve(
-                &h,
                 &[f64::NAN, 1.0],
                 &[-1.0, -1.0],
                 &[1.0, 1.0],
@@ -294,16 +349,9 @@ mod tests {
             ),
             Err(QpFailure::Numerical)
         );
-        let indefinite = [-1.0, 0.0, 0.0, 1.0];
+        let mut indefinite = BoxQp::new(2, vec![-1.0, 0.0, 0.0, 1.0]);
         assert_eq!(
-            qp.solve(
-                &indefinite,
-                &[0.1, 0.1],
-                &[-1.0, -1.0],
-                &[1.0, 1.0],
-                &mut u,
-                settings
-            ),
+            indefinite.solve(&[0.1, 0.1], &[-1.0, -1.0], &[1.0, 1.0], &mut u, settings),
             Err(QpFailure::Numerical)
         );
         let none = Settings {
@@ -311,8 +359,48 @@ mod tests {
             ..settings
         };
         assert_eq!(
-            qp.solve(&h, &[1.0, 1.0], &[-5.0, -5.0], &[5.0, 5.0], &mut u, none),
+            qp.solve(&[1.0, 1.0], &[-5.0, -5.0], &[5.0, 5.0], &mut u, none),
             Err(QpFailure::IterationCap)
+        );
+        // After the failures, a solve is as a fresh solver's.
+        let (c, lo, hi) = ([0.3, -2.0], [-1.0, -1.0], [1.0, 1.0]);
+        let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+        qp.solve(&c, &lo, &hi, &mut a, settings).unwrap();
+        BoxQp::new(2, h)
+            .solve(&c, &lo, &hi, &mut b, settings)
+            .unwrap();
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn a_reused_factor_gives_a_fresh_solvers_answer_bit_for_bit() {
+        // A sequence of warm-started solves on one Hessian, as the MPC makes them: the solver
+        // that keeps its factor answers as one built anew for every solve.
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let settings = Settings {
+            max_iterations: 50,
+            tolerance: 1e-10,
+        };
+        let n = 8;
+        let (h, mut c, lo, hi) = random_problem(&mut rng, n);
+        let mut kept = BoxQp::new(n, h.clone());
+        let (mut u, mut w) = (vec![0.0; n], vec![0.0; n]);
+        let mut reused = 0;
+        for _ in 0..200 {
+            for x in &mut c {
+                *x += rng.gen_range(-0.3..0.3);
+            }
+            let before = (kept.factored_valid, kept.factored.clone());
+            kept.solve(&c, &lo, &hi, &mut u, settings).unwrap();
+            reused += usize::from(before.0 && before.1 == kept.factored);
+            BoxQp::new(n, h.clone())
+                .solve(&c, &lo, &hi, &mut w, settings)
+                .unwrap();
+            assert_eq!(u, w);
+        }
+        assert!(
+            reused > 20,
+            "the factor was reused in {reused} of 200 solves"
         );
     }
 }
