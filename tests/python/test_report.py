@@ -10,6 +10,7 @@ import re
 import shutil
 import subprocess
 import sys
+import zipfile
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -21,8 +22,10 @@ from mrseat.interface import (
     COLUMNS,
     CONTROLLER_DESCRIPTION,
     CONTROLLER_FILE,
+    CONTROLLER_STRATEGIES,
     METRICS,
     NUMERIC_METRICS,
+    STRATEGIES_RESOURCE,
 )
 from mrseat.report import (
     build,
@@ -45,6 +48,8 @@ from mrseat.scenarios import (
 from test_scenarios import two_omega_c
 
 ENUMERATIONS = Path(__file__).parent / "data" / "SeatController_enumerations.xml"
+#: The FMU's `resources/strategies.json` (a test below keeps it equal to the packed one's).
+STRATEGIES = Path(__file__).parent / "data" / "SeatController_strategies.json"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 DURATION, DROP = 2.0, 0.5  # s, short runs: the series stay small
 
@@ -160,6 +165,7 @@ def _write_sweep(d: Path, series: bool = True) -> None:
         )
     write_scenarios(scenarios, d / "scenarios.json")
     shutil.copyfile(ENUMERATIONS, d / CONTROLLER_DESCRIPTION)
+    shutil.copyfile(STRATEGIES, d / CONTROLLER_STRATEGIES)
     counts = {"ok": len(scenarios), "failed": 1, "skipped": 0}
     summary = {"runs": len(scenarios) + 1, "counts": counts, "failed": [FAILED]}
     (d / "summary.json").write_text(json.dumps(summary))
@@ -329,6 +335,23 @@ def test_every_strategy_of_the_fmu_has_a_label_and_a_colour(source, controller_d
         assert figures.colour(item.name).startswith("#"), item.name
     for name in names.NAMED:
         cat.strategy(name)
+
+
+def test_the_strategy_table_fixture_is_the_packed_fmus(controller_dist):
+    with zipfile.ZipFile(controller_dist / CONTROLLER_FILE) as z:
+        packed = json.loads(z.read(STRATEGIES_RESOURCE))
+    assert json.loads(STRATEGIES.read_text(encoding="utf-8")) == packed
+    # The synthetic sweeps' catalogue (an older controller's) finds a label for each strategy.
+    cat = catalogue.read_catalogue(ENUMERATIONS)
+    assert {i.name for i in cat.strategies} <= {r["name"] for r in packed}
+
+
+def test_a_sweep_without_the_strategy_table_is_refused(tmp_path):
+    d = tmp_path / "sweep"
+    _write_sweep(d, series=False)
+    (d / CONTROLLER_STRATEGIES).unlink()
+    with pytest.raises(ScenarioError, match="strategy table"):
+        sweep_data.load_sweep(d)
 
 
 def test_a_strategy_without_a_fixed_colour_gets_a_stable_palette_colour():
@@ -691,7 +714,9 @@ def _sweep_of(tmp_path, runs) -> Path:
         sweep.RunRecord(s, "ok", metrics=metrics | {"rms_driver_acc": acc}, wall_s=1.0)
         for s, acc in runs
     ]
-    result = sweep.SweepResult(records, None, 1.0, ENUMERATIONS.read_bytes())
+    result = sweep.SweepResult(
+        records, None, 1.0, ENUMERATIONS.read_bytes(), STRATEGIES.read_bytes()
+    )
     return sweep.write_outputs(result, tmp_path / "sw")
 
 

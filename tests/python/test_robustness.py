@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from mrseat import catalogue, sweep
-from mrseat.interface import CONTROLLER_DESCRIPTION, METRICS
+from mrseat.interface import CONTROLLER_DESCRIPTION, CONTROLLER_STRATEGIES, METRICS
 from mrseat.report import build, names
 from mrseat.scenarios import (
     ROBUST_TINY,
@@ -120,6 +120,10 @@ def _write(d: Path) -> None:
             w.writerow([s.name, "ok", *row.values()])
     write_scenarios(scenarios, d / "scenarios.json")
     shutil.copyfile(ENUMERATIONS, d / CONTROLLER_DESCRIPTION)
+    shutil.copyfile(
+        ENUMERATIONS.with_name("SeatController_strategies.json"),
+        d / CONTROLLER_STRATEGIES,
+    )
 
 
 def test_the_section_states_worst_and_median_ratios_and_draws_the_figure(tmp_path):

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import FuncFormatter
 
 DPI = 110
@@ -56,18 +57,42 @@ def colour(key: str) -> str:
     return PALETTE[zlib.crc32(key.encode()) % len(PALETTE)]
 
 
-def shared_legend(fig: Figure, axes: Sequence, fontsize: float = 7.0) -> None:
+#: Markers of the variants of a control (preset, sensing) in a scatter figure, in order.
+MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*", "<", ">")
+
+
+def variant_markers(variants: Sequence[str]) -> dict[str, str]:
+    """A marker per variant, in order of first appearance (at most `MARKERS` of them)."""
+    order = list(dict.fromkeys(variants))
+    if len(order) > len(MARKERS):
+        raise ValueError(f"{len(order)} variants, markers for {len(MARKERS)} only")
+    return dict(zip(order, MARKERS, strict=False))
+
+
+def shared_legend(
+    fig: Figure,
+    axes: Sequence,
+    fontsize: float = 7.0,
+    entries: dict[str, object] | None = None,
+) -> None:
     """One legend for all ``axes`` (each label once, long ones wrapped), below the panels and
     outside them: a legend per panel covers the data and squeezes the panels when the labels
-    are many. As many columns as fit the figure's width, measured."""
+    are many. As many columns as fit the figure's width, measured. ``entries`` (label →
+    handle) are added after the axes' own."""
     handles: dict[str, object] = {}
     for ax in axes:
         for h, label in zip(*ax.get_legend_handles_labels(), strict=True):
             handles.setdefault(textwrap.fill(label, 60), h)
+    for label, h in (entries or {}).items():
+        handles.setdefault(textwrap.fill(label, 60), h)
     if not handles:
         return
     width, height = fig.get_size_inches()
     canvas = FigureCanvasAgg(fig)
+    # Measured without the layout engine: a trial legend too wide for the figure would squeeze
+    # the panels to nothing (and warn) before it is refused.
+    engine = fig.get_layout_engine()
+    fig.set_layout_engine("none")
     for columns in range(min(len(handles), 6), 0, -1):
         legend = fig.legend(
             list(handles.values()),
@@ -81,6 +106,7 @@ def shared_legend(fig: Figure, axes: Sequence, fontsize: float = 7.0) -> None:
         if box.width <= 0.98 * fig.bbox.width or columns == 1:
             break
         legend.remove()
+    fig.set_layout_engine(engine)
     # Room for the legend below the panels.
     fig.set_size_inches(width, height + box.height / fig.dpi)
 
@@ -255,7 +281,9 @@ def time_series(
 @dataclass(frozen=True)
 class Bar:
     """One control on one road: mean rms driver acceleration over the seeds, its range,
-    and the paper's value where it has one."""
+    and the paper's value where it has one. ``label`` names the strategy (short), ``variant``
+    what its run sets (preset, sensing), said once per panel; a bar without a variant (a
+    constant current) is drawn in every panel."""
 
     label: str
     key: str  # COLOURS
@@ -263,58 +291,56 @@ class Bar:
     low: float
     high: float
     paper: float | None = None
+    variant: str | None = None
 
 
 def rms_bars(groups: Sequence[tuple[str, Sequence[Bar]]], path: str | Path) -> Path:
-    """Bar chart of rms driver acceleration by road (groups) and control (bars), with the
-    seed range as error bars and the paper's Table 4 values as black markers."""
-    keys = {b.label: b.key for _, bars in groups for b in bars}
-    labels = list(keys)
-    width = 0.8 / max(len(labels), 1)
-    fig = Figure(figsize=(10.0, 4.8), layout="constrained")
-    ax = fig.add_subplot()
-    paper_shown = False
-    for j, label in enumerate(labels):
-        xs, means, lows, highs = [], [], [], []
-        for g, (_, bars) in enumerate(groups):
-            for b in bars:
-                if b.label != label:
-                    continue
-                x = g - 0.4 + (j + 0.5) * width
-                xs.append(x)
-                means.append(b.mean)
-                lows.append(b.mean - b.low)
-                highs.append(b.high - b.mean)
-                if b.paper is not None:
-                    ax.plot(
-                        x,
-                        b.paper,
-                        "kx",
-                        ms=7,
-                        mew=2,
-                        label=None if paper_shown else "paper Table 4",
-                    )
-                    paper_shown = True
-        ax.bar(
-            xs,
-            means,
-            width,
-            yerr=[lows, highs],
-            capsize=2,
-            label=label,
-            color=colour(keys[label]),
-        )
-    ax.set_xticks(range(len(groups)), [name for name, _ in groups])
-    ax.set_ylabel("rms driver acceleration [m/s²]")
-    ax.set_title("rms driver acceleration by control and road (bars: seed range)")
-    ax.grid(True, axis="y", alpha=0.3)
-    shared_legend(fig, [ax], fontsize=8)
+    """Bar chart of rms driver acceleration by road (groups) and control (bars), one panel
+    per variant, with the seed range as error bars and the paper's Table 4 values as black
+    markers."""
+    variants = list(
+        dict.fromkeys(b.variant for _, bars in groups for b in bars if b.variant)
+    ) or [None]
+    fig = Figure(figsize=(10.0, 0.6 + 2.6 * len(variants)), layout="constrained")
+    axes = fig.subplots(len(variants), 1, squeeze=False, sharex=True)[:, 0]
     top = max(
         [b.high for _, bars in groups for b in bars]
         + [b.paper for _, bars in groups for b in bars if b.paper is not None],
         default=1.0,
     )
-    ax.set_ylim(0.0, 1.1 * top)
+    for ax, variant in zip(axes, variants, strict=True):
+        mine = [[b for b in bars if b.variant in (variant, None)] for _, bars in groups]
+        keys = {b.label: b.key for bars in mine for b in bars}
+        width = 0.8 / max(len(keys), 1)
+        for j, label in enumerate(keys):
+            xs, means, lows, highs = [], [], [], []
+            for g, bars in enumerate(mine):
+                for b in bars:
+                    if b.label != label:
+                        continue
+                    x = g - 0.4 + (j + 0.5) * width
+                    xs.append(x)
+                    means.append(b.mean)
+                    lows.append(b.mean - b.low)
+                    highs.append(b.high - b.mean)
+                    if b.paper is not None:
+                        ax.plot(x, b.paper, "kx", ms=7, mew=2, label="paper Table 4")
+            ax.bar(
+                xs,
+                means,
+                width,
+                yerr=[lows, highs],
+                capsize=2,
+                label=label,
+                color=colour(keys[label]),
+            )
+        ax.set_title(variant or "", fontsize=8)
+        ax.set_ylabel("rms driver acc. [m/s²]")
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.set_ylim(0.0, 1.1 * top)
+    axes[-1].set_xticks(range(len(groups)), [name for name, _ in groups])
+    fig.suptitle("rms driver acceleration by control and road (bars: seed range)")
+    shared_legend(fig, axes, fontsize=8)
     return _save(fig, path)
 
 
@@ -326,6 +352,7 @@ class Point:
     key: str  # COLOURS
     acceleration: float  # m/s²
     stroke: float  # m
+    variant: str = ""  # what the run sets (preset, sensing): its marker
 
 
 def comfort_travel(
@@ -333,8 +360,10 @@ def comfort_travel(
     path: str | Path,
 ) -> Path:
     """Comfort against travel, one panel per road: rms driver acceleration against rms
-    stroke, every controller as a point, the passive constant-current sweep as a curve
-    (``(current, acceleration, stroke)`` in order of current)."""
+    stroke, every controller as a point (colour: strategy, marker: variant), the passive
+    constant-current sweep as a curve (``(current, acceleration, stroke)`` in order of
+    current)."""
+    markers = variant_markers([p.variant for _, points, _ in roads for p in points])
     fig = Figure(figsize=(5.0 * len(roads), 4.2), layout="constrained")
     axes = fig.subplots(1, len(roads), squeeze=False)[0]
     for ax, (title, points, passive) in zip(axes, roads, strict=True):
@@ -349,15 +378,26 @@ def comfort_travel(
             ax.plot(
                 1e3 * p.stroke,
                 p.acceleration,
-                "D",
+                markers[p.variant],
                 color=colour(p.key),
-                label=p.label,
+                ms=5,
+                alpha=0.85,
             )
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("rms stroke [mm]")
         ax.set_ylabel("rms driver acceleration [m/s²]")
         ax.grid(True, alpha=0.3)
-    shared_legend(fig, axes)
+    strategies = {p.label: p.key for _, points, _ in roads for p in points}
+    entries: dict[str, object] = {
+        label: Line2D([], [], ls="", marker="s", ms=7, color=colour(key))
+        for label, key in strategies.items()
+    }
+    if len(markers) > 1:
+        entries |= {
+            v: Line2D([], [], ls="", marker=m, ms=6, color="0.35")
+            for v, m in markers.items()
+        }
+    shared_legend(fig, axes, entries=entries)
     return _save(fig, path)
 
 

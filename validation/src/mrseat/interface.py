@@ -15,6 +15,10 @@ DAMPER_FILE = "MRDamper.fmu"
 CONTROLLER_FILE = "SeatController.fmu"
 #: The controller's modelDescription.xml in a sweep's output (the catalogue the runs used).
 CONTROLLER_DESCRIPTION = "SeatController.modelDescription.xml"
+#: The controller's strategy table (`resources/strategies.json` of the FMU: each strategy's code,
+#: item name, short label, family and description) in a sweep's output.
+CONTROLLER_STRATEGIES = "SeatController.strategies.json"
+STRATEGIES_RESOURCE = "resources/strategies.json"
 #: Columns of a run's table (SI units: s, m, m/s², m/s, A, N): `columns.json`, the one list the
 #: fmpy master, the native master (which reads it at build time) and the report share.
 COLUMNS = tuple(

@@ -20,8 +20,8 @@ metrics, error), ``summary.json`` (counts, the failed and skipped runs, the best
 current), ``passive.csv`` (rms driver acceleration per constant current over the seeds),
 ``best_passive.csv``, ``strategies.csv`` (per speed, road and control: mean over seeds),
 ``scenarios.json`` (the scenario list, loadable with ``--scenario-file``), ``warnings.json``,
-``SeatController.modelDescription.xml`` (the catalogue of the controller that ran) and, for the
-scenarios matched by ``--series GLOB``, ``series/<name>.csv``.
+``SeatController.modelDescription.xml`` and ``SeatController.strategies.json`` (the catalogue
+and the strategy table of the controller that ran) and, for the scenarios matched by ``--series GLOB``, ``series/<name>.csv``.
 
 Run (``pip install -e ./validation`` provides `mrseat`)::
 
@@ -228,13 +228,14 @@ def run_chunk(
 
 @dataclass
 class SweepResult:
-    """The records, and the modelDescription.xml of the controller they ran (the report's
-    catalogue of strategies and labels)."""
+    """The records, and the modelDescription.xml and strategy table of the controller they ran
+    (the report's catalogue of strategies and labels)."""
 
     records: list[RunRecord]
     out: Path | None
     wall_s: float
     controller_description: bytes | None = None
+    controller_strategies: bytes | None = None
 
     def by_status(self, status: str) -> list[RunRecord]:
         return [r for r in self.records if r.status == status]
@@ -252,9 +253,9 @@ class SweepResult:
         return self.by_status("ok")
 
 
-def _model_description(fmu: Path) -> bytes:
+def _fmu_file(fmu: Path, name: str) -> bytes:
     with zipfile.ZipFile(fmu) as z:
-        return z.read("modelDescription.xml")
+        return z.read(name)
 
 
 def run_sweep(
@@ -332,7 +333,10 @@ def run_sweep(
         [records[n] for n in names],
         None,
         time.perf_counter() - start,
-        _model_description(controller_path) if controller_path else None,
+        *(
+            (_fmu_file(controller_path, f) if controller_path else None)
+            for f in ("modelDescription.xml", interface.STRATEGIES_RESOURCE)
+        ),
     )
     if out is not None:
         result.out = write_outputs(result, out)
@@ -388,10 +392,12 @@ def write_outputs(result: SweepResult, out: str | Path) -> Path:
     _write_rows(out / "best_passive.csv", best)
     _write_rows(out / "strategies.csv", strategy_table(result.records))
     write_scenarios([r.scenario for r in result.records], out / "scenarios.json")
-    if result.controller_description is not None:
-        (out / interface.CONTROLLER_DESCRIPTION).write_bytes(
-            result.controller_description
-        )
+    for name, data in (
+        (interface.CONTROLLER_DESCRIPTION, result.controller_description),
+        (interface.CONTROLLER_STRATEGIES, result.controller_strategies),
+    ):
+        if data is not None:
+            (out / name).write_bytes(data)
     for r in result.records:
         if r.series is not None:
             cosim.write_table(r.series, out / "series" / f"{r.name}.csv")

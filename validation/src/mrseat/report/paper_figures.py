@@ -174,14 +174,17 @@ def bars(doc: Doc, inp: Inputs) -> None:
     sweep = inp.sweep()
     groups, currents = [], []
     for road in sweep.roads:
-        paper = paper_row(road)
-        paper_of = dict(zip((sweep.label_of(s) for s in ADRC), paper or ()))
+        # The paper's values beside the runs that count as the paper's method.
+        paper_of = {
+            sweep.paper_control(road, s): v
+            for s, v in zip(ADRC, paper_row(road) or (), strict=False)
+        }
         row = []
-        for label, key, m in sweep.control_rows(road):
-            s = m["rms_driver_acc"]
-            if label.startswith(BEST_PASSIVE):
-                label = BEST_PASSIVE
-            row.append(figures.Bar(label, key, s.mean, s.lo, s.hi, paper_of.get(label)))
+        for r in sweep.rows(road):
+            s = r.metrics["rms_driver_acc"]
+            short = BEST_PASSIVE if r.control is None else r.short
+            paper = paper_of.get(r.control) if r.control is not None else None
+            row.append(figures.Bar(short, r.key, s.mean, s.lo, s.hi, paper, r.variant))
         groups.append((sweep.label(road), row))
         if (bp := sweep.best_passive(road)) is not None:
             currents.append(f"{bp[0]:g} A on {sweep.label(road)}")
@@ -201,10 +204,11 @@ def comfort_travel(doc: Doc, inp: Inputs) -> None:
         runs = sweep.runs[road]
         points = [
             figures.Point(
-                sweep.control_label(c),
+                sweep.short_label(c.strategy),
                 c.strategy,
                 runs[c]["rms_driver_acc"].mean,
                 runs[c]["rms_stroke"].mean,
+                sweep.variant(c),
             )
             for c in sweep.controllers(road)
         ]

@@ -1,19 +1,38 @@
 """The sweep's ok runs grouped by road (`Road`) and control (`Control`), the labels of the
-controls from the controller's modelDescription."""
+controls from the controller's modelDescription and strategy table."""
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
 from mrseat import catalogue, figures
-from mrseat.interface import CONTROLLER_DESCRIPTION, NUMERIC_METRICS
+from mrseat.interface import (
+    CONTROLLER_DESCRIPTION,
+    CONTROLLER_STRATEGIES,
+    NUMERIC_METRICS,
+)
 from mrseat.scenarios import Control, Road, Scenario, ScenarioError, load_scenarios
 
 from .names import BEST_PASSIVE, NAMED, PAPER_SETTINGS, PASSIVE
 from .paper import PAPER_ROAD_CLASS
 from .reading import Unavailable, number, read_rows
 from .stats import Stats
+
+
+@dataclass(frozen=True)
+class Row:
+    """One row of a road's strategy table: the long label (strategy and settings), the short
+    label, the variant (what the run sets; `None` for a run without a controller), the colour
+    key, the metrics and the control (`None` for the best passive current)."""
+
+    label: str
+    short: str
+    variant: str | None
+    key: str
+    metrics: dict[str, Stats]
+    control: Control | None = None
 
 
 @dataclass
@@ -26,6 +45,8 @@ class Sweep:
     names: dict[tuple[Road, Control, int], str]
     scenarios: dict[str, Scenario]
     catalogue: catalogue.Catalogue | None  # None when no controller ran
+    #: Each strategy's short label (tables, legends), by item name.
+    short_labels: dict[str, str]
 
     @property
     def roads(self) -> list[Road]:
@@ -88,23 +109,48 @@ class Sweep:
         """The rows of a road's strategy table: the passive strategies, the best passive current,
         then every other controller that ran (a strategy run with parameters set by its
         scenario is its own row, labelled with them)."""
+        return [(r.label, r.key, r.metrics) for r in self.rows(road)]
+
+    def rows(self, road: Road) -> list[Row]:
+        """`control_rows` with each row's short label and variant."""
         controls = self.controllers(road)
         passive = [c for c in controls if c.strategy in PASSIVE]
-        rows = [
-            (self.control_label(c), c.strategy, self.runs[road][c]) for c in passive
-        ]
+        rows = [self._row(road, c) for c in passive]
         if (bp := self.best_passive(road)) is not None:
-            rows.append((f"{BEST_PASSIVE} ({bp[0]:g} A)", figures.BEST_PASSIVE, bp[1]))
-        rows += [
-            (self.control_label(c), c.strategy, self.runs[road][c])
-            for c in controls
-            if c not in passive
-        ]
+            rows.append(
+                Row(
+                    f"{BEST_PASSIVE} ({bp[0]:g} A)",
+                    f"{BEST_PASSIVE} ({bp[0]:g} A)",
+                    None,
+                    figures.BEST_PASSIVE,
+                    bp[1],
+                )
+            )
+        rows += [self._row(road, c) for c in controls if c not in passive]
         return rows
+
+    def _row(self, road: Road, c: Control) -> Row:
+        return Row(
+            self.control_label(c),
+            self.short_label(c.strategy),
+            self.variant(c),
+            c.strategy,
+            self.runs[road][c],
+            c,
+        )
 
     def label_of(self, strategy: str) -> str:
         """A strategy's label: its item's description in the modelDescription."""
         return self.catalogue.label(catalogue.STRATEGY, strategy)
+
+    def short_label(self, strategy: str) -> str:
+        """A strategy's short label (the strategy table's), e.g. ``SH-ADD``."""
+        return self.short_labels[strategy]
+
+    def variant(self, c: Control) -> str:
+        """What a control's scenario sets (`settings`), said once beside its strategy's short
+        label; ``FMU defaults`` when nothing."""
+        return ", ".join(self.settings(c)) or "FMU defaults"
 
     @staticmethod
     def settings(c: Control) -> list[str]:
@@ -163,9 +209,27 @@ def load_sweep(directory: Path) -> Sweep:
         road: {c: {m: Stats(v) for m, v in ms.items()} for c, ms in controls.items()}
         for road, controls in values.items()
     }
-    cat = None
+    cat, short = None, {}
     if any(s.strategy is not None for s in scenarios.values()):
         cat = catalogue.read_catalogue(directory / CONTROLLER_DESCRIPTION)
         for name in NAMED:
             cat.strategy(name)
-    return Sweep(directory, runs, names, scenarios, cat)
+        short = read_short_labels(directory / CONTROLLER_STRATEGIES, cat)
+    return Sweep(directory, runs, names, scenarios, cat, short)
+
+
+def read_short_labels(path: Path, cat: catalogue.Catalogue) -> dict[str, str]:
+    """Item name → short label from the strategy table; every strategy of the catalogue must
+    have one."""
+    try:
+        rows = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise ScenarioError(
+            f"cannot read the controller's strategy table `{path}` ({e}); rerun the sweep "
+            "with FMUs packed by this version"
+        ) from e
+    short = {r["name"]: r["label"] for r in rows}
+    missing = [i.name for i in cat.strategies if i.name not in short]
+    if missing:
+        raise ScenarioError(f"`{path}` has no row for the strategies {missing}")
+    return short
