@@ -371,8 +371,12 @@ def test_stats_text_and_pairing():
 
 def test_table4_has_the_papers_numbers_beside_ours(built):
     md = built["md"]
-    assert "| control | 1 m/s random | paper | 2 m/s shock | paper |" in md
-    table = {r[0]: r[1:] for r in _rows_all(md) if len(r) == 5}
+    assert "| control | variant | 1 m/s random | paper | 2 m/s shock | paper |" in md
+    # Rows by the strategies' short labels, the variant said in its own column.
+    head = md.index("| control | variant | 1 m/s random")
+    main = _rows_all(md[head : md.index("Ours − paper", head)])[1:]  # past the header
+    table = {r[0]: r[2:] for r in main}
+    assert {r[1] for r in main} == {"FMU defaults", "—"}
     assert table["ANFIS-ADRC"] == ["0.550 ± 0.071", "0.734", "0.950 ± 0.071", "0.945"]
     assert table["CSA-ANFIS-ADRC"] == [
         "0.450 ± 0.071",
@@ -394,8 +398,10 @@ def test_table4_has_the_papers_numbers_beside_ours(built):
         "0.620 ± 0.028 (1 A)",
         "—",
     ]
-    assert table["skyhook on-off"] == ["0.320 ± 0.028", "—", "—", "—"]
-    assert table["ADRC + exact inverse"][0] == "0.420 ± 0.028"
+    assert table["Skyhook"] == ["0.320 ± 0.028", "—", "—", "—"]
+    assert table["Exact-inverse ADRC"][0] == "0.420 ± 0.028"
+    # Each short label said once with what it is.
+    assert "- Exact-inverse ADRC: ADRC + exact inverse" in md
     # Ours − paper relative to the paper's value: (0.400 − 0.547) / 0.547.
     diffs = {r[0]: r[1:] for r in _rows_all(md) if len(r) == 3}
     assert diffs["ICSA-ANFIS-ADRC"] == [
@@ -417,9 +423,9 @@ def test_reductions_computed_on_a_hand_example(built):
     # 0.90, 2 A: 0.60. ICSA (0.36, 0.44): +25 % and -20 %; exact (0.40, 0.44).
     # The sweep of this fixture has no sh_add run: its columns are dashes.
     rows = {
-        r[1]: r
+        r[1]: [*r[:2], *r[3:]]
         for r in _rows(md, "1 m/s random")
-        if len(r) == 9 and not r[1].endswith("%")
+        if len(r) == 10 and r[2] == "FMU defaults"
     }
     assert rows["ICSA-ANFIS-ADRC"][3:] == [
         "+25.0 %",
@@ -429,7 +435,7 @@ def test_reductions_computed_on_a_hand_example(built):
         "-20.0 %",
         "2/2 seeds below",
     ]
-    assert rows["ADRC + exact inverse"][3:] == [
+    assert rows["Exact-inverse ADRC"][3:] == [
         "+31.3 %",  # (0.42 − 0.32) / 0.32 = 31.25 %
         "0/2 seeds below",
         "—",
@@ -437,7 +443,7 @@ def test_reductions_computed_on_a_hand_example(built):
         "-16.0 %",
         "2/2 seeds below",
     ]
-    assert rows["skyhook on-off"][3:] == [
+    assert rows["Skyhook"][3:] == [
         "—",
         "—",
         "—",
@@ -450,13 +456,14 @@ def test_reductions_computed_on_a_hand_example(built):
 def test_per_road_table_lists_every_control_and_metric(built):
     md = built["md"]
     section = md[md.index("#### 1 m/s random") : md.index("#### 2 m/s shock")]
-    rows = {r[0]: r for r in _rows_all(section) if len(r) == 11}
+    # Short label, variant, then the metrics.
+    rows = {r[0]: [r[0], *r[2:]] for r in _rows_all(section) if len(r) == 12}
     assert "best passive (1 A)" in rows
-    soft = rows["passive soft (0 A)"]
+    soft = rows["Passive 0 A"]
     assert soft[1].startswith("0.900 ± 0.141") and soft[2] == "0.450"
     assert soft[3] == "1.800" and soft[5] == "4.00" and soft[6] == "12.00"
-    assert rows["ADRC + exact inverse"][8] == "5.00"
-    assert rows["ADRC + exact inverse"][9] == "98.7" and soft[9] == "—"
+    assert rows["Exact-inverse ADRC"][8] == "5.00"
+    assert rows["Exact-inverse ADRC"][9] == "98.7" and soft[9] == "—"
 
 
 def _rows_all(md: str) -> list[list[str]]:
@@ -763,7 +770,7 @@ def test_preset_and_sensor_rows_and_the_paper_comparable_run(tmp_path):
 
 
 def test_the_headline_table_shows_the_papers_numbers_on_the_paper_rows(tmp_path):
-    """Rows carry their variant (preset, sensing) in the label; the paper's number goes on
+    """Rows carry their variant (preset, sensing) in a column; the paper's number goes on
     the row that runs the strategy as the paper does, keyed by the control, not the label.
     All twelve of the paper's Table 4 numbers (3 ADRC strategies x 4 roads) appear."""
     runs = []
@@ -791,14 +798,14 @@ def test_the_headline_table_shows_the_papers_numbers_on_the_paper_rows(tmp_path)
     inp = Inputs(tmp_path, tmp_path, _sweep_of(tmp_path, runs), tmp_path / "out")
     doc = Doc("t")
     table4.main_table(doc, inp)
-    rows = {r[0]: r[1:] for r in _rows_all(doc.markdown()) if len(r) == 9}
-    rows.pop("control")  # the header
+    rows = {(r[0], r[1]): r[2:] for r in _rows_all(doc.markdown()) if len(r) == 10}
+    rows.pop(("control", "variant"))  # the header
     shown = []
-    for label, cells in rows.items():
+    for (_, variant), cells in rows.items():
         papers = cells[1::2]
-        if "preset = paper" in label:
+        if "preset = paper" in variant:
             shown += papers
         else:
-            assert set(papers) == {"—"}, label
+            assert set(papers) == {"—"}, variant
     expected = [f"{v:.3f}" for row in paper.PAPER["table4"].values() for v in row]
     assert sorted(shown) == sorted(expected) and len(shown) == 12

@@ -137,16 +137,17 @@ def test_the_section_states_worst_and_median_ratios_and_draws_the_figure(tmp_pat
     )
     text = md.read_text()
     section = text.split("## Robustness", 1)[1].split("\n## ", 1)[0]
+    # Rows by short label and variant.
     rows = {
-        r[0].lower(): r
+        r[1]: [r[0], *r[2:]]
         for r in (
             [c.strip() for c in line.strip("|").split("|")]
             for line in section.splitlines()
-            if line.lower().startswith("| skyhook")
+            if line.startswith("| Skyhook |")
         )
     }
-    off = rows["skyhook on-off"]
-    on = rows["skyhook on-off (sensors = realistic, sensor noise)"]
+    off = rows["FMU defaults"]
+    on = rows["sensors = realistic, sensor noise"]
     # off: 0.45/0.5 = 0.9 (55 kg), 0.36/0.4 = 0.9 (110 kg); on: 1.1 and 1.2
     assert off[1:4] == ["2", "0.900", "0.900"]
     assert on[1:6] == ["2", "1.150", "1.200", "110 kg, class D, 1 m/s random", "0 / 2"]

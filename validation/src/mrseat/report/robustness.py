@@ -49,16 +49,13 @@ def ratios(sw: Sweep) -> tuple[dict[tuple, list[tuple[float, Road]]], list[Road]
     return out, unjudged
 
 
-def _label(sw: Sweep, c: Control) -> str:
-    """A strategy's label with the parameters its scenario sets and the noise, short."""
-    extra = sw.settings(c)
-    return sw.label_of(c.strategy).split(":")[0] + (
-        f" ({', '.join(extra)})" if extra else ""
-    )
-
-
-def _labels(sw: Sweep) -> dict[tuple, str]:
-    return {_key(c): _label(sw, c) for road in sw.roads for c in sw.controllers(road)}
+def _labels(sw: Sweep) -> dict[tuple, tuple[str, str]]:
+    """Each row's short label and variant."""
+    return {
+        _key(c): (sw.short_label(c.strategy), sw.variant(c))
+        for road in sw.roads
+        for c in sw.controllers(road)
+    }
 
 
 def _order(sw: Sweep) -> dict[str, int]:
@@ -93,7 +90,7 @@ def table(doc: Doc, inp: Inputs) -> None:
         worst = max(by_row[key], key=lambda x: x[0])
         rows.append(
             [
-                labels[key],
+                *labels[key],
                 str(values.size),
                 fmt(float(np.median(values))),
                 fmt(worst[0]),
@@ -108,6 +105,7 @@ def table(doc: Doc, inp: Inputs) -> None:
     doc.table(
         [
             "controller",
+            "variant",
             "cases",
             "median ratio",
             "worst ratio",
@@ -147,7 +145,9 @@ def mass_figure(doc: Doc, inp: Inputs) -> None:
             if (bp := sw.best_passive(road)) is not None:
                 best.append((mass(road), bp[1]["rms_driver_acc"].mean))
         lines = [
-            figures.MassCurve(k[0], k[0], *map(np.array, zip(*v, strict=True)))
+            figures.MassCurve(
+                sw.short_label(k[0]), k[0], *map(np.array, zip(*v, strict=True))
+            )
             for k, v in curves.items()
         ]
         if best:

@@ -147,6 +147,16 @@ class Sweep:
         """A strategy's short label (the strategy table's), e.g. ``SH-ADD``."""
         return self.short_labels[strategy]
 
+    def strategy_legend(self) -> list[str]:
+        """``short label: description`` of every strategy that ran, in the FMU's order, and
+        of the best constant current."""
+        ran = {c.strategy for controls in self.runs.values() for c in controls}
+        return [
+            f"{self.short_label(i.name)}: {i.label or i.name}"
+            for i in self.catalogue.strategies
+            if i.name in ran
+        ] + [f"{BEST_PASSIVE}: the constant current of the road's lowest rms"]
+
     def variant(self, c: Control) -> str:
         """What a control's scenario sets (`settings`), said once beside its strategy's short
         label; ``FMU defaults`` when nothing."""

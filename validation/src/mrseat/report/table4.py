@@ -33,41 +33,40 @@ def main_table(doc: Doc, inp: Inputs) -> None:
         raise Unavailable(
             f"the sweep has no run of the paper's ADRC strategies ({', '.join(ADRC)})"
         )
-    order = list(
-        dict.fromkeys(
-            BEST_PASSIVE if label.startswith(BEST_PASSIVE) else label
-            for r in roads
-            for label, _, _ in sweep.control_rows(r)
-        )
-    )
-    # The paper's numbers by strategy, and by the row (its label) that runs it as the paper
-    # does (`Sweep.paper_control`): rows are keyed by their control, labels derived from it.
+    # Rows keyed by (short label, variant); the paper's numbers beside the row that runs the
+    # strategy as the paper does (`Sweep.paper_control`).
     paper_values = {r: dict(zip(ADRC, paper_row(r) or ())) for r in roads}
-    paper_of = {
+    paper_controls = {
         r: {
-            sweep.control_label(c): paper_values[r][s]
+            c: paper_values[r][s]
             for s in paper_values[r]
             if (c := sweep.paper_control(r, s)) is not None
         }
         for r in roads
     }
-    cells: dict[str, dict[Road, str]] = {label: {} for label in order}
+    cells: dict[tuple[str, str | None], dict[Road, tuple[str, float | None]]] = {}
     for r in roads:
-        for label, _, m in sweep.control_rows(r):
-            text = m["rms_driver_acc"].text(minmax=False)
-            if label.startswith(BEST_PASSIVE):
-                text += label[len(BEST_PASSIVE) :]
-                label = BEST_PASSIVE
-            cells[label][r] = text
+        for row in sweep.rows(r):
+            text = row.metrics["rms_driver_acc"].text(minmax=False)
+            key = (row.short, row.variant)
+            if (
+                row.control is None
+            ):  # the best constant current: its current in the cell
+                text += row.short[len(BEST_PASSIVE) :]
+                key = (BEST_PASSIVE, None)
+            paper = paper_controls[r].get(row.control) if row.control else None
+            cells.setdefault(key, {})[r] = (text, paper)
     rows = [
-        [label]
+        [short, variant or "—"]
         + [
             c
             for r in roads
-            for c in (cells[label].get(r, "—"), fmt(paper_of[r].get(label)))
+            for c in (
+                by_road[r][0] if r in by_road else "—",
+                fmt(by_road[r][1]) if r in by_road else "—",
+            )
         ]
-        for label in order
-        if cells[label]
+        for (short, variant), by_road in cells.items()
     ]
     seeds = sorted({k[2] for k in sweep.names})
     doc.para(
@@ -75,10 +74,13 @@ def main_table(doc: Doc, inp: Inputs) -> None:
         f"window: ours as mean ± sample std over {len(seeds)} road seed(s) (min–max "
         "in the per-road tables below), the paper's Table 4 beside it."
     )
-    doc.table(["control"] + [c for r in roads for c in (sweep.label(r), "paper")], rows)
+    doc.table(
+        ["control", "variant"] + [c for r in roads for c in (sweep.label(r), "paper")],
+        rows,
+    )
     diffs = []
     for s in ADRC:
-        row = [sweep.label_of(s)]
+        row = [sweep.short_label(s)]
         for r in roads:
             m, p = sweep.strategy(r, s), paper_values[r].get(s)
             ok = m is not None and p is not None
@@ -157,7 +159,12 @@ def against_baselines(doc: Doc, inp: Inputs) -> None:
             if c.strategy in PASSIVE:
                 continue
             acc = sweep.runs[road][c]["rms_driver_acc"]
-            row = [sweep.label(road), sweep.control_label(c), acc.text(minmax=False)]
+            row = [
+                sweep.label(road),
+                sweep.short_label(c.strategy),
+                sweep.variant(c),
+                acc.text(minmax=False),
+            ]
             for anchor in (SKYHOOK, SH_ADD):
                 same = sweep.runs[road].get(dataclasses.replace(c, strategy=anchor))
                 base = same or sweep.strategy(road, anchor)
@@ -181,6 +188,7 @@ def against_baselines(doc: Doc, inp: Inputs) -> None:
         [
             "road",
             "control",
+            "variant",
             "rms driver [m/s²]",
             "vs skyhook",
             "paired seeds",
@@ -206,10 +214,12 @@ def per_road(doc: Doc, inp: Inputs) -> None:
     for road in sweep.roads:
         doc.heading(3, sweep.label(road))
         rows = []
-        for label, _, m in sweep.control_rows(road):
+        for r in sweep.rows(road):
+            m = r.metrics
             rows.append(
                 [
-                    label,
+                    r.short,
+                    r.variant or "—",
                     m["rms_driver_acc"].text(),
                     fmt(m["wk_rms_driver"].mean),
                     fmt(m["vdv_driver"].mean),
@@ -225,6 +235,7 @@ def per_road(doc: Doc, inp: Inputs) -> None:
         doc.table(
             [
                 "control",
+                "variant",
                 "rms driver [m/s²]",
                 "W_k rms [m/s²]",
                 "VDV",
@@ -264,7 +275,20 @@ def passive_sweep(doc: Doc, inp: Inputs) -> None:
     doc.table(["current [A]"] + [sweep.label(r) for r in roads], rows)
 
 
+def controls(doc: Doc, inp: Inputs) -> None:
+    """The short labels of the tables and figures, each said once with what it does."""
+    doc.para("Controls in the tables and figures (short label: what it is):")
+    doc.items(inp.sweep().strategy_legend())
+
+
 def table4_section(doc: Doc, inp: Inputs) -> None:
     doc.heading(1, "Table 4: rms driver acceleration (ours beside the paper's)")
-    for fn in (main_table, reductions, against_baselines, per_road, passive_sweep):
+    for fn in (
+        controls,
+        main_table,
+        reductions,
+        against_baselines,
+        per_road,
+        passive_sweep,
+    ):
         part(doc, inp, fn)
