@@ -305,13 +305,16 @@ mod tests {
         (h, c, lo, hi)
     }
 
+    /// Settings of the tests that compare solutions.
+    const TIGHT: Settings = Settings {
+        max_iterations: 50,
+        tolerance: 1e-10,
+    };
+
     #[test]
     fn matches_the_enumerated_active_sets() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let settings = Settings {
-            max_iterations: 50,
-            tolerance: 1e-10,
-        };
+        let settings = TIGHT;
         for trial in 0..300 {
             let n = 1 + trial % 6;
             let (h, c, lo, hi) = random_problem(&mut rng, n);
@@ -377,10 +380,7 @@ mod tests {
         // A sequence of warm-started solves on one Hessian, as the MPC makes them: the solver
         // that keeps its factor answers as one built anew for every solve.
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        let settings = Settings {
-            max_iterations: 50,
-            tolerance: 1e-10,
-        };
+        let settings = TIGHT;
         let n = 8;
         let (h, mut c, lo, hi) = random_problem(&mut rng, n);
         let mut kept = BoxQp::new(n, h.clone());
