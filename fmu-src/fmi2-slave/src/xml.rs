@@ -78,57 +78,76 @@ pub(crate) fn write(info: &ModelInfo, guid: &str, tool_version: &str) -> String 
         x,
         r#"  <CoSimulation modelIdentifier="{id}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#
     );
-    if !info.units.is_empty() {
-        let _ = writeln!(x, "  <UnitDefinitions>");
-        for u in info.units {
-            let mut base = String::new();
-            for (name, e) in [
-                ("kg", u.kg),
-                ("m", u.m),
-                ("s", u.s),
-                ("A", u.a),
-                ("rad", u.rad),
-            ] {
-                if e != 0 {
-                    let _ = write!(base, r#" {name}="{e}""#);
-                }
-            }
-            if u.factor != 1.0 {
-                let _ = write!(base, r#" factor="{}""#, real(u.factor));
-            }
-            let _ = writeln!(
-                x,
-                r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
-                escape(u.name)
-            );
-        }
-        let _ = writeln!(x, "  </UnitDefinitions>");
+    unit_definitions(&mut x, info);
+    type_definitions(&mut x, info);
+    log_categories(&mut x);
+    default_experiment(&mut x, info);
+    model_variables(&mut x, info);
+    model_structure(&mut x, info);
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}
+
+fn unit_definitions(x: &mut String, info: &ModelInfo) {
+    if info.units.is_empty() {
+        return;
     }
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for u in info.units {
+        let mut base = String::new();
+        for (name, e) in [
+            ("kg", u.kg),
+            ("m", u.m),
+            ("s", u.s),
+            ("A", u.a),
+            ("rad", u.rad),
+        ] {
+            if e != 0 {
+                let _ = write!(base, r#" {name}="{e}""#);
+            }
+        }
+        if u.factor != 1.0 {
+            let _ = write!(base, r#" factor="{}""#, real(u.factor));
+        }
+        let _ = writeln!(
+            x,
+            r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#,
+            escape(u.name)
+        );
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+}
+
+fn type_definitions(x: &mut String, info: &ModelInfo) {
     let types = info.types();
-    if !types.is_empty() {
-        let _ = writeln!(x, "  <TypeDefinitions>");
-        for t in types {
+    if types.is_empty() {
+        return;
+    }
+    let _ = writeln!(x, "  <TypeDefinitions>");
+    for t in types {
+        let _ = writeln!(
+            x,
+            r#"    <SimpleType name="{}" description="{}">"#,
+            escape(t.name),
+            escape(t.description)
+        );
+        let _ = writeln!(x, "      <Enumeration>");
+        for i in t.items {
             let _ = writeln!(
                 x,
-                r#"    <SimpleType name="{}" description="{}">"#,
-                escape(t.name),
-                escape(t.description)
+                r#"        <Item name="{}" value="{}" description="{}"/>"#,
+                escape(i.name),
+                i.value,
+                escape(i.description)
             );
-            let _ = writeln!(x, "      <Enumeration>");
-            for i in t.items {
-                let _ = writeln!(
-                    x,
-                    r#"        <Item name="{}" value="{}" description="{}"/>"#,
-                    escape(i.name),
-                    i.value,
-                    escape(i.description)
-                );
-            }
-            let _ = writeln!(x, "      </Enumeration>");
-            let _ = writeln!(x, "    </SimpleType>");
         }
-        let _ = writeln!(x, "  </TypeDefinitions>");
+        let _ = writeln!(x, "      </Enumeration>");
+        let _ = writeln!(x, "    </SimpleType>");
     }
+    let _ = writeln!(x, "  </TypeDefinitions>");
+}
+
+fn log_categories(x: &mut String) {
     let _ = writeln!(x, "  <LogCategories>");
     for c in CATEGORIES {
         let _ = writeln!(
@@ -139,6 +158,9 @@ pub(crate) fn write(info: &ModelInfo, guid: &str, tool_version: &str) -> String 
         );
     }
     let _ = writeln!(x, "  </LogCategories>");
+}
+
+fn default_experiment(x: &mut String, info: &ModelInfo) {
     let e = &info.default_experiment;
     let tol = e
         .tolerance
@@ -151,6 +173,9 @@ pub(crate) fn write(info: &ModelInfo, guid: &str, tool_version: &str) -> String 
         real(e.stop_time),
         real(e.step_size)
     );
+}
+
+fn model_variables(x: &mut String, info: &ModelInfo) {
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in info.variables.iter().enumerate() {
         let _ = writeln!(x, "    <!-- {} -->", i + 1);
@@ -167,64 +192,71 @@ pub(crate) fn write(info: &ModelInfo, guid: &str, tool_version: &str) -> String 
             causality(v.causality),
             variability(v.variability)
         );
-        let elem = match v.kind {
-            Kind::Real {
-                start,
-                unit,
-                min,
-                max,
-                nominal,
-            } => {
-                let mut a = String::new();
-                if let Some(s) = start {
-                    let _ = write!(a, r#" start="{}""#, real(s));
-                }
-                if let Some(u) = unit {
-                    let _ = write!(a, r#" unit="{}""#, escape(u));
-                }
-                if let Some(m) = min {
-                    let _ = write!(a, r#" min="{}""#, real(m));
-                }
-                if let Some(m) = max {
-                    let _ = write!(a, r#" max="{}""#, real(m));
-                }
-                if let Some(n) = nominal {
-                    let _ = write!(a, r#" nominal="{}""#, real(n));
-                }
-                format!("<Real{a}/>")
-            }
-            Kind::Integer { start, min, max } => {
-                let mut a = String::new();
-                if let Some(s) = start {
-                    let _ = write!(a, r#" start="{s}""#);
-                }
-                if let Some(m) = min {
-                    let _ = write!(a, r#" min="{m}""#);
-                }
-                if let Some(m) = max {
-                    let _ = write!(a, r#" max="{m}""#);
-                }
-                format!("<Integer{a}/>")
-            }
-            Kind::Enumeration { ty, start } => {
-                let s = start
-                    .map(|s| format!(r#" start="{s}""#))
-                    .unwrap_or_default();
-                format!(r#"<Enumeration declaredType="{}"{s}/>"#, escape(ty.name))
-            }
-            Kind::Boolean { start } => match start {
-                Some(s) => format!(r#"<Boolean start="{s}"/>"#),
-                None => "<Boolean/>".into(),
-            },
-            Kind::String { start } => match start {
-                Some(s) => format!(r#"<String start="{}"/>"#, escape(s)),
-                None => "<String/>".into(),
-            },
-        };
-        let _ = writeln!(x, "      {elem}");
+        let _ = writeln!(x, "      {}", type_element(&v.kind));
         let _ = writeln!(x, "    </ScalarVariable>");
     }
     let _ = writeln!(x, "  </ModelVariables>");
+}
+
+/// The `<Real .../>` (or Integer, …) element of a variable: its start value and attributes.
+fn type_element(kind: &Kind) -> String {
+    match *kind {
+        Kind::Real {
+            start,
+            unit,
+            min,
+            max,
+            nominal,
+        } => {
+            let mut a = String::new();
+            if let Some(s) = start {
+                let _ = write!(a, r#" start="{}""#, real(s));
+            }
+            if let Some(u) = unit {
+                let _ = write!(a, r#" unit="{}""#, escape(u));
+            }
+            if let Some(m) = min {
+                let _ = write!(a, r#" min="{}""#, real(m));
+            }
+            if let Some(m) = max {
+                let _ = write!(a, r#" max="{}""#, real(m));
+            }
+            if let Some(n) = nominal {
+                let _ = write!(a, r#" nominal="{}""#, real(n));
+            }
+            format!("<Real{a}/>")
+        }
+        Kind::Integer { start, min, max } => {
+            let mut a = String::new();
+            if let Some(s) = start {
+                let _ = write!(a, r#" start="{s}""#);
+            }
+            if let Some(m) = min {
+                let _ = write!(a, r#" min="{m}""#);
+            }
+            if let Some(m) = max {
+                let _ = write!(a, r#" max="{m}""#);
+            }
+            format!("<Integer{a}/>")
+        }
+        Kind::Enumeration { ty, start } => {
+            let s = start
+                .map(|s| format!(r#" start="{s}""#))
+                .unwrap_or_default();
+            format!(r#"<Enumeration declaredType="{}"{s}/>"#, escape(ty.name))
+        }
+        Kind::Boolean { start } => match start {
+            Some(s) => format!(r#"<Boolean start="{s}"/>"#),
+            None => "<Boolean/>".into(),
+        },
+        Kind::String { start } => match start {
+            Some(s) => format!(r#"<String start="{}"/>"#, escape(s)),
+            None => "<String/>".into(),
+        },
+    }
+}
+
+fn model_structure(x: &mut String, info: &ModelInfo) {
     let _ = writeln!(x, "  <ModelStructure>");
     let outputs: Vec<usize> = (0..info.variables.len())
         .filter(|&i| info.variables[i].causality == Causality::Output)
@@ -273,6 +305,4 @@ pub(crate) fn write(info: &ModelInfo, guid: &str, tool_version: &str) -> String 
         let _ = writeln!(x, "    </InitialUnknowns>");
     }
     let _ = writeln!(x, "  </ModelStructure>");
-    let _ = writeln!(x, "</fmiModelDescription>");
-    x
 }
