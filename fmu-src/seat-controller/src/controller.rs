@@ -293,17 +293,7 @@ impl SeatController {
             stroke_velocity: v,
         } = observation.estimate();
         let elapsed = self.state.elapsed;
-        let u_prev = self.state.force_demand;
-        let (z, reference) = match &self.state.estimates {
-            // Start on the measured motion; z3 = ÿ − b0·u is the total disturbance (Eq. 19).
-            None => ([zs, zs_dot, zs_ddot - self.b0 * u_prev], (zs, 0.0)),
-            Some(e) => {
-                let mut z = e.leso;
-                self.leso.advance(&mut z, elapsed, u_prev, zs);
-                let r = washout(e.reference, z[0], self.params.washout_cutoff, elapsed);
-                (z, r)
-            }
-        };
+        let (z, reference) = self.observer([zs, zs_dot, zs_ddot]);
         let r = match self.params.reference {
             Reference::Zero => (0.0, 0.0),
             Reference::Washout => reference,
@@ -317,18 +307,7 @@ impl SeatController {
             warning = self.advance_model(x);
         }
         self.law_before.copy_from(&self.state.law);
-        let accelerations = match self.params.sensing.sensors {
-            Sensors::Ideal => [m.seat_acceleration, 0.0],
-            Sensors::Realistic => {
-                let lp = observation.accel_lowpass;
-                let cab = if self.params.sensing.cab_accelerometer {
-                    m.cab_acceleration - lp[1]
-                } else {
-                    0.0
-                };
-                [m.seat_acceleration - lp[0], cab]
-            }
-        };
+        let accelerations = self.law_accelerations(m, &observation);
         let situation = Situation {
             params: &self.params,
             measured: m,
@@ -387,6 +366,39 @@ impl SeatController {
             fallback: decision.fallback,
             fallbacks: self.state.fallbacks,
             warnings: self.state.warnings,
+        }
+    }
+
+    /// The LESO state and the washout reference `(r, ṙ)` at the new seat estimate (Eq. 20 over
+    /// the elapsed time, with the previous demand held).
+    fn observer(&mut self, [zs, zs_dot, zs_ddot]: [f64; 3]) -> ([f64; 3], (f64, f64)) {
+        let (elapsed, u_prev) = (self.state.elapsed, self.state.force_demand);
+        match &self.state.estimates {
+            // Start on the measured motion; z3 = ÿ − b0·u is the total disturbance (Eq. 19).
+            None => ([zs, zs_dot, zs_ddot - self.b0 * u_prev], (zs, 0.0)),
+            Some(e) => {
+                let mut z = e.leso;
+                self.leso.advance(&mut z, elapsed, u_prev, zs);
+                let r = washout(e.reference, z[0], self.params.washout_cutoff, elapsed);
+                (z, r)
+            }
+        }
+    }
+
+    /// The seat and cab accelerations a law reads: as measured (ideal sensors), or with the
+    /// filters' low-passed bias removed (realistic; the cab's only with its accelerometer).
+    fn law_accelerations(&self, m: &Measurements, observation: &Observation) -> [f64; 2] {
+        match self.params.sensing.sensors {
+            Sensors::Ideal => [m.seat_acceleration, 0.0],
+            Sensors::Realistic => {
+                let lp = observation.accel_lowpass;
+                let cab = if self.params.sensing.cab_accelerometer {
+                    m.cab_acceleration - lp[1]
+                } else {
+                    0.0
+                };
+                [m.seat_acceleration - lp[0], cab]
+            }
         }
     }
 
