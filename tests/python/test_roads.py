@@ -8,6 +8,7 @@ import pytest
 from mrseat.roads import (
     BUMP_HEIGHT,
     BUMP_LENGTH,
+    METHODS,
     N0,
     N_MAX_DEFAULT,
     add_bump,
@@ -75,9 +76,16 @@ def test_psd_matches_iso8608_in_third_octave_bands(method, speed, length, seed):
 )
 def test_class_d_rms(method, expected_mm):
     road = road_profile("D", 1.0, 40_000.0, 100.0, 5, method=method)
-    rms_mm = 1e3 * np.sqrt(np.mean(road.z0**2))
+    rms_mm = 1e3 * np.std(road.z0)  # about the mean: the road is shifted to start at 0
     assert 30.0 <= expected_mm <= 38.5
     assert rms_mm == pytest.approx(expected_mm, rel=0.06)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_starts_at_the_plants_rest(method):
+    road = road_profile("D", 1.0, 30.0, 1000.0, 0, method=method)
+    assert road.z0[0] == 0.0
+    assert np.std(road.z0) > 0.005
 
 
 def test_harmonic_rate_is_the_derivative():

@@ -141,6 +141,9 @@ impl Road {
             };
         }
         let mut z0: Vec<f64> = fft::inverse(&c)[..n_samples].iter().map(|y| y.re).collect();
+        // Shifted to start at 0, where the plant starts at rest (a constant shift changes no PSD).
+        let start = z0[0];
+        z0.iter_mut().for_each(|z| *z -= start);
         if let Some(b) = spec.bump {
             let end = b.start + b.length / spec.speed;
             for (j, z) in z0.iter_mut().enumerate() {
@@ -204,6 +207,16 @@ mod tests {
         let mean = road.z0.iter().sum::<f64>() / n;
         let rms = (road.z0.iter().map(|z| (z - mean).powi(2)).sum::<f64>() / n).sqrt();
         assert!((0.005..0.06).contains(&rms), "rms {rms}");
+    }
+
+    /// The plant starts at rest at 0: so does every road, a shock road's too.
+    #[test]
+    fn starts_at_the_plants_rest() {
+        for seed in 0..5 {
+            let road = Road::generate(&RoadSpec { seed, ..spec() }).unwrap();
+            assert_eq!(road.at(0.0), Some(0.0));
+            assert!(road.z0.iter().any(|z| z.abs() > 0.01), "seed {seed}");
+        }
     }
 
     #[test]

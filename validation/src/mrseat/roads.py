@@ -128,7 +128,8 @@ def road_profile(
             raise ValueError("n_max applies only to method='harmonic'")
         z0 = _filtered(g0, speed, fs, n_samples, n_min, rng)
         z0_dot = np.gradient(z0, 1.0 / fs)
-    return RoadProfile(t, z0, z0_dot)
+    # Shifted to start at 0, where the plant starts at rest (a constant shift changes no PSD).
+    return RoadProfile(t, z0 - z0[0], z0_dot)
 
 
 def _harmonic(g0, speed, fs, n_samples, n_min, n_max, rng):
