@@ -60,6 +60,19 @@ def test_bars_and_mass_curves_with_every_control(tmp_path):
     assert figures.against_mass(panels, tmp_path / "m.png").is_file()
 
 
+def test_variants_of_one_strategy_are_told_apart_by_marker():
+    masses = np.array([55.0, 80.0, 110.0])
+    curves = [
+        figures.MassCurve("MPC", "mpc", masses, 0.4 + 0 * masses, variant)
+        for variant in ("sensors = realistic", "sensors = realistic + cab")
+    ]
+    fig = figures.mass_figure([("class D, 1 m/s", curves)])
+    assert [line.get_marker() for line in fig.axes[0].lines] == ["o", "s"]
+    texts = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert texts == ["MPC", "sensors = realistic", "sensors = realistic + cab"]
+    assert not figures.legend_problems(fig)
+
+
 def test_a_legend_over_the_data_is_refused(tmp_path):
     # This figure's layout does collapse (the legend is the point), and matplotlib warns.
     with warnings.catch_warnings():

@@ -409,29 +409,44 @@ class MassCurve:
     key: str  # COLOURS
     masses: np.ndarray  # kg
     acceleration: np.ndarray  # m/s²
+    variant: str = ""  # what the run sets (preset, sensing): its marker
 
 
 def against_mass(
     panels: Sequence[tuple[str, Sequence[MassCurve]]], path: str | Path
 ) -> Path:
     """Robustness: rms driver acceleration against the driver mass, one panel per road
-    and sensor setting, every control a curve."""
+    and sensor setting, every control a curve (`mass_figure`)."""
+    return _save(mass_figure(panels), path)
+
+
+def mass_figure(panels: Sequence[tuple[str, Sequence[MassCurve]]]) -> Figure:
+    """The figure of `against_mass`: colour the strategy, marker the variant, the best
+    constant current dashed; one legend of strategies and variants."""
+    markers = variant_markers(
+        [c.variant for _, curves in panels for c in curves if c.key != BEST_PASSIVE]
+    )
     fig = Figure(figsize=(5.5 * len(panels), 5.2), layout="constrained")
     axes = fig.subplots(1, len(panels), squeeze=False)[0]
+    entries: dict[str, object] = {}
     for ax, (title, curves) in zip(axes, panels, strict=True):
         for c in curves:
-            dashed = c.key == BEST_PASSIVE
-            ax.plot(
-                c.masses,
-                c.acceleration,
-                "--s" if dashed else "-o",
-                color=colour(c.key),
-                ms=4,
-                label=c.label,
+            style = "--s" if c.key == BEST_PASSIVE else "-" + markers[c.variant]
+            ax.plot(c.masses, c.acceleration, style, color=colour(c.key), ms=4)
+            entries.setdefault(
+                c.label,
+                Line2D(
+                    [], [], ls=style[:-1], marker=style[-1], ms=5, color=colour(c.key)
+                ),
             )
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("driver mass m_b [kg]")
         ax.set_ylabel("rms driver acceleration [m/s²]")
         ax.grid(True, alpha=0.3)
-    shared_legend(fig, axes)
-    return _save(fig, path)
+    if len(markers) > 1:
+        entries |= {
+            v: Line2D([], [], ls="", marker=m, ms=6, color="0.35")
+            for v, m in markers.items()
+        }
+    shared_legend(fig, axes, entries=entries)
+    return fig

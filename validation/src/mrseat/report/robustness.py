@@ -144,12 +144,11 @@ def mass_figure(doc: Doc, inp: Inputs) -> None:
                     curves.setdefault(_key(c), []).append((mass(road), acc))
             if (bp := sw.best_passive(road)) is not None:
                 best.append((mass(road), bp[1]["rms_driver_acc"].mean))
-        lines = [
-            figures.MassCurve(
-                sw.short_label(k[0]), k[0], *map(np.array, zip(*v, strict=True))
-            )
-            for k, v in curves.items()
-        ]
+        lines = []
+        for k, v in curves.items():
+            label, variant = labels[k]
+            masses, acc = map(np.array, zip(*v, strict=True))
+            lines.append(figures.MassCurve(label, k[0], masses, acc, variant))
         if best:
             lines.append(
                 figures.MassCurve(
