@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{0c5b9d9a-ef59-7a9d-992a-17d81bcca9cf}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{989039f7-8de8-cfc4-f92d-0a495b0d4561}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeatController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -144,7 +144,7 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 17 -->
-    <ScalarVariable name="I_max" valueReference="10" description="Largest current the controller commands (the on current of the on-off laws). Overridden: preset = paper sets I_max = 3; preset = tuned sets the tuned value (ideal I_max = 2.909691451322992, realistic I_max = 2.918746158554515, realistic_cab_accelerometer I_max = 2.9307150365137598); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="I_max" valueReference="10" description="Largest current the controller commands (the on current of the on-off laws). Overridden: preset = paper sets I_max = 3; preset = tuned sets the tuned value (ideal I_max = 2.909691451322992, realistic I_max = 2.91843114836753, realistic_cab_accelerometer I_max = 2.9113138125518914); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
       <Real start="2.909691451322992" unit="A" min="1e-6"/>
     </ScalarVariable>
     <!-- 18 -->
@@ -164,24 +164,24 @@
       <Real start="1" unit="1" min="1e-9"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="omega_o" valueReference="14" description="Observer bandwidth; beta = (3 omega_o, 3 omega_o^2, omega_o^3) (Eq. 25). Overridden: preset = paper sets omega_o = 4 omega_c; preset = tuned sets the tuned value (ideal omega_o = 924.0266910241046, realistic omega_o = 912.5480661596977, realistic_cab_accelerometer omega_o = 1399.821304145799); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="924.0266910241046" unit="rad/s" min="1e-9"/>
+    <ScalarVariable name="omega_o" valueReference="14" description="Observer bandwidth; beta = (3 omega_o, 3 omega_o^2, omega_o^3) (Eq. 25). Overridden: preset = paper sets omega_o = 4 omega_c; preset = tuned sets the tuned value (ideal omega_o = 825.8927982495601, realistic omega_o = 1138.5802826126815, realistic_cab_accelerometer omega_o = 1484.2600130676838); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="825.8927982495601" unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 23 -->
-    <ScalarVariable name="k_p" valueReference="15" description="PD gain on the seat displacement about the reference (Eq. 22). Overridden: preset = paper sets k_p = omega_c^2; preset = tuned sets the tuned value (ideal k_p = 14452.176859863644, realistic k_p = 5984.8879144674775, realistic_cab_accelerometer k_p = 4374.304984854294); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="14452.176859863644" unit="1/s2" min="0"/>
+    <ScalarVariable name="k_p" valueReference="15" description="PD gain on the seat displacement about the reference (Eq. 22). Overridden: preset = paper sets k_p = omega_c^2; preset = tuned sets the tuned value (ideal k_p = 11141.057983151872, realistic k_p = 2540.955074455823, realistic_cab_accelerometer k_p = 4404.997714110847); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="11141.057983151872" unit="1/s2" min="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="k_d" valueReference="16" description="PD gain on the seat velocity (Eq. 22); k_d/|b0| is the sky-damping in N.s/m. Overridden: preset = paper sets k_d = 2 xi omega_c; preset = tuned sets the tuned value (ideal k_d = 1161.7280892842261, realistic k_d = 2701.6259662784, realistic_cab_accelerometer k_d = 2806.3558976976124); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="1161.7280892842261" unit="1/s" min="0"/>
+    <ScalarVariable name="k_d" valueReference="16" description="PD gain on the seat velocity (Eq. 22); k_d/|b0| is the sky-damping in N.s/m. Overridden: preset = paper sets k_d = 2 xi omega_c; preset = tuned sets the tuned value (ideal k_d = 954.6699602384164, realistic k_d = 1283.2040541814313, realistic_cab_accelerometer k_d = 2902.8955886578788); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="954.6699602384164" unit="1/s" min="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="disturbance_gain" valueReference="17" description="Share g of the estimated disturbance z_3 cancelled: u = (u_0 - g z_3)/b0 (the paper: 1). Overridden: preset = paper sets disturbance_gain = 1; preset = tuned sets the tuned value (ideal disturbance_gain = 0.6919458083700212, realistic disturbance_gain = 1.740824598562485, realistic_cab_accelerometer disturbance_gain = 0.9740424601559738); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.6919458083700212" unit="1" min="0"/>
+    <ScalarVariable name="disturbance_gain" valueReference="17" description="Share g of the estimated disturbance z_3 cancelled: u = (u_0 - g z_3)/b0 (the paper: 1). Overridden: preset = paper sets disturbance_gain = 1; preset = tuned sets the tuned value (ideal disturbance_gain = 0.9779847051577923, realistic disturbance_gain = 0.7041683449174019, realistic_cab_accelerometer disturbance_gain = 0.7232351790679141); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.9779847051577923" unit="1" min="0"/>
     </ScalarVariable>
     <!-- 26 -->
-    <ScalarVariable name="washout_cutoff" valueReference="18" description="Cut-off of the washout reference (reference = washout). Overridden: preset = paper sets washout_cutoff = 1; preset = tuned sets the tuned value (ideal washout_cutoff = 19.1526441118488, realistic washout_cutoff = 0.12750525542312302, realistic_cab_accelerometer washout_cutoff = 0.10433078785861459); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="19.1526441118488" unit="rad/s" min="1e-9"/>
+    <ScalarVariable name="washout_cutoff" valueReference="18" description="Cut-off of the washout reference (reference = washout). Overridden: preset = paper sets washout_cutoff = 1; preset = tuned sets the tuned value (ideal washout_cutoff = 18.740040990875137, realistic washout_cutoff = 0.10202298800567378, realistic_cab_accelerometer washout_cutoff = 0.12340566215120305); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="18.740040990875137" unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 27 -->
     <ScalarVariable name="saturation_aware" valueReference="1" description="A demand clipped at a bound commands that bound's current (I_max or 0 A); the inverse is asked only strictly inside the feasible band, an ANFIS model only inside its training ranges (the paper: false). Overridden: preset = paper sets false; preset = tuned sets the tuned value (ideal true, realistic true, realistic_cab_accelerometer true); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
@@ -192,7 +192,7 @@
       <Real start="-0.1" unit="1/kg"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="sh_add_crossover" valueReference="20" description="Crossover alpha of the mixed skyhook-ADD law: skyhook where |d2z_s/dt2| &lt;= alpha |dz_s/dt|, ADD elsewhere. Overridden: preset = paper sets sh_add_crossover = 20; preset = tuned sets the tuned value (ideal sh_add_crossover = 59.01899026977601, realistic sh_add_crossover = 83.41433441229857, realistic_cab_accelerometer sh_add_crossover = 67.36567696934492); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sh_add_crossover" valueReference="20" description="Crossover alpha of the mixed skyhook-ADD law: skyhook where |d2z_s/dt2| &lt;= alpha |dz_s/dt|, ADD elsewhere. Overridden: preset = paper sets sh_add_crossover = 20; preset = tuned sets the tuned value (ideal sh_add_crossover = 59.01899026977601, realistic sh_add_crossover = 83.8537134773866, realistic_cab_accelerometer sh_add_crossover = 84.26694615841961); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
       <Real start="59.01899026977601" unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 30 -->
@@ -228,12 +228,12 @@
       <Real start="1750" unit="N.s/m" min="0"/>
     </ScalarVariable>
     <!-- 38 -->
-    <ScalarVariable name="lqr_q_stroke" valueReference="29" description="Clipped-optimal LQR: weight of the stroke x^2 against the driver acceleration^2. Overridden: preset = paper sets lqr_q_stroke = 10000; preset = tuned sets the tuned value (ideal lqr_q_stroke = 1056984.5651158856, realistic lqr_q_stroke = 1126077.3129549536, realistic_cab_accelerometer lqr_q_stroke = 975425.8153781366); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="1056984.5651158856" unit="1/s4" min="1e-12"/>
+    <ScalarVariable name="lqr_q_stroke" valueReference="29" description="Clipped-optimal LQR: weight of the stroke x^2 against the driver acceleration^2. Overridden: preset = paper sets lqr_q_stroke = 10000; preset = tuned sets the tuned value (ideal lqr_q_stroke = 1068552.753228476, realistic lqr_q_stroke = 1138199.1144716355, realistic_cab_accelerometer lqr_q_stroke = 787969.1499285207); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="1068552.753228476" unit="1/s4" min="1e-12"/>
     </ScalarVariable>
     <!-- 39 -->
-    <ScalarVariable name="lqr_r_force" valueReference="30" description="Clipped-optimal LQR: weight of the force F^2 against the driver acceleration^2. Overridden: preset = paper sets lqr_r_force = 0.000001; preset = tuned sets the tuned value (ideal lqr_r_force = 0.00000000003776174089036355, realistic lqr_r_force = 0.000000000004618980847709929, realistic_cab_accelerometer lqr_r_force = 0.000000000011164145939507268); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="3.776174089036355e-11" unit="1/kg2" min="1e-18"/>
+    <ScalarVariable name="lqr_r_force" valueReference="30" description="Clipped-optimal LQR: weight of the force F^2 against the driver acceleration^2. Overridden: preset = paper sets lqr_r_force = 0.000001; preset = tuned sets the tuned value (ideal lqr_r_force = 0.00000000003447909674224297, realistic lqr_r_force = 0.0000000000017154976375049067, realistic_cab_accelerometer lqr_r_force = 0.000000000001231882988500377); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="3.447909674224297e-11" unit="1/kg2" min="1e-18"/>
     </ScalarVariable>
     <!-- 40 -->
     <ScalarVariable name="r_x" valueReference="31" description="Kalman filter: variance of the seat displacement noise (0 = exact measurement)" causality="parameter" variability="fixed" initial="exact">
@@ -280,115 +280,119 @@
       <Real start="0.01" unit="s" min="0.0001"/>
     </ScalarVariable>
     <!-- 51 -->
-    <ScalarVariable name="mpc_q_stroke" valueReference="42" description="MPC: weight of the stroke x^2 against the driver acceleration^2. Overridden: preset = tuned sets the tuned value (ideal mpc_q_stroke = 2618.745190093134, realistic mpc_q_stroke = 2863.8966195011826, realistic_cab_accelerometer mpc_q_stroke = 5.809262071297329); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="2618.745190093134" unit="1/s4" min="0"/>
+    <ScalarVariable name="mpc_q_stroke" valueReference="42" description="MPC: weight of the stroke x^2 against the driver acceleration^2. Overridden: preset = tuned sets the tuned value (ideal mpc_q_stroke = 2590.6823152844327, realistic mpc_q_stroke = 2775.4058301882046, realistic_cab_accelerometer mpc_q_stroke = 1297.4791062205647); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="2590.6823152844327" unit="1/s4" min="0"/>
     </ScalarVariable>
     <!-- 52 -->
-    <ScalarVariable name="mpc_r_force" valueReference="43" description="MPC: weight of the force F^2 against the driver acceleration^2. Overridden: preset = tuned sets the tuned value (ideal mpc_r_force = 0.000017679579215252727, realistic mpc_r_force = 0.0000009634762016633229, realistic_cab_accelerometer mpc_r_force = 0.00000014754894210116408); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.7679579215252727e-5" unit="1/kg2" min="1e-15"/>
+    <ScalarVariable name="mpc_r_force" valueReference="43" description="MPC: weight of the force F^2 against the driver acceleration^2. Overridden: preset = tuned sets the tuned value (ideal mpc_r_force = 0.00001693987601291434, realistic mpc_r_force = 0.0000008256071204431129, realistic_cab_accelerometer mpc_r_force = 0.0000034328027691598103); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.693987601291434e-5" unit="1/kg2" min="1e-15"/>
     </ScalarVariable>
     <!-- 53 -->
-    <ScalarVariable name="mpc_r_rate" valueReference="44" description="MPC: weight of the change of force between intervals (dF)^2 against the driver acceleration^2. Overridden: preset = tuned sets the tuned value (ideal mpc_r_rate = 0.0000012046686096751198, realistic mpc_r_rate = 0.0000030700554967952347, realistic_cab_accelerometer mpc_r_rate = 0.0000000003136570903826073); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.2046686096751198e-6" unit="1/kg2" min="0"/>
+    <ScalarVariable name="mpc_r_rate" valueReference="44" description="MPC: weight of the change of force between intervals (dF)^2 against the driver acceleration^2. Overridden: preset = tuned sets the tuned value (ideal mpc_r_rate = 0.0000004969589515717531, realistic mpc_r_rate = 0.0000027974966039964648, realistic_cab_accelerometer mpc_r_rate = 0.00000716599907122108); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.969589515717531e-7" unit="1/kg2" min="0"/>
     </ScalarVariable>
     <!-- 54 -->
-    <ScalarVariable name="mpc_road_intensity" valueReference="45" description="MPC's Kalman filter: intensity of the white road velocity (ISO 8608 class D at 1 m/s: about 2e-4). Overridden: preset = tuned sets the tuned value (ideal mpc_road_intensity = 0.0024993293038524725, realistic mpc_road_intensity = 0.002814727295789915, realistic_cab_accelerometer mpc_road_intensity = 0.000010024608030164257); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0024993293038524725" unit="m2/s" min="1e-12"/>
+    <ScalarVariable name="mpc_road_intensity" valueReference="45" description="MPC's Kalman filter: intensity of the white road velocity (ISO 8608 class D at 1 m/s: about 2e-4). Overridden: preset = tuned sets the tuned value (ideal mpc_road_intensity = 0.005571640794877996, realistic mpc_road_intensity = 0.002855840184697704, realistic_cab_accelerometer mpc_road_intensity = 0.009340544985451537); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.005571640794877996" unit="m2/s" min="1e-12"/>
     </ScalarVariable>
     <!-- 55 -->
-    <ScalarVariable name="mpc_force_intensity" valueReference="46" description="MPC's Kalman filter: intensity of the white error of the damper force it assumes. Overridden: preset = tuned sets the tuned value (ideal mpc_force_intensity = 0.02475663982018914, realistic mpc_force_intensity = 32.07623210424624, realistic_cab_accelerometer mpc_force_intensity = 0.06356433610999229); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.02475663982018914" unit="N2.s" min="0"/>
+    <ScalarVariable name="mpc_force_intensity" valueReference="46" description="MPC's Kalman filter: intensity of the white error of the damper force it assumes. Overridden: preset = tuned sets the tuned value (ideal mpc_force_intensity = 3.4097829047554598, realistic mpc_force_intensity = 32.50367842830066, realistic_cab_accelerometer mpc_force_intensity = 50.15064871528879); preset = none uses the value written." causality="parameter" variability="fixed" initial="exact">
+      <Real start="3.4097829047554598" unit="N2.s" min="0"/>
     </ScalarVariable>
     <!-- 56 -->
-    <ScalarVariable name="mpc_r_acceleration" valueReference="47" description="MPC's Kalman filter: least variance of a measured acceleration (r_a is added)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.0001" unit="m2/s4" min="1e-12"/>
+    <ScalarVariable name="mpc_road_velocity_variance" valueReference="47" description="MPC's Kalman filter: variance of the road velocity, whose share of the cab acceleration (c_c/m_c times it) the model leaves out, used with the cab accelerometer (the road velocity of ISO 8608 class D has about 4e-3 at 1 m/s, 1.6e-2 at 2 m/s; 1e-3 did best on both, being correlated in time)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.001" unit="m2/s2" min="0"/>
     </ScalarVariable>
     <!-- 57 -->
-    <ScalarVariable name="mpc_r_velocity" valueReference="48" description="MPC's Kalman filter: least variance of a measured velocity (r_v is added)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-8" unit="m2/s2" min="1e-16"/>
+    <ScalarVariable name="mpc_r_acceleration" valueReference="48" description="MPC's Kalman filter: least variance of a measured acceleration (r_a is added)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0001" unit="m2/s4" min="1e-12"/>
     </ScalarVariable>
     <!-- 58 -->
-    <ScalarVariable name="mpc_r_stroke" valueReference="49" description="MPC's Kalman filter: least variance of the measured stroke (r_stroke is added with realistic sensors)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1e-10" unit="m2" min="1e-16"/>
+    <ScalarVariable name="mpc_r_velocity" valueReference="49" description="MPC's Kalman filter: least variance of a measured velocity (r_v is added)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-8" unit="m2/s2" min="1e-16"/>
     </ScalarVariable>
     <!-- 59 -->
+    <ScalarVariable name="mpc_r_stroke" valueReference="50" description="MPC's Kalman filter: least variance of the measured stroke (r_stroke is added with realistic sensors)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10" unit="m2" min="1e-16"/>
+    </ScalarVariable>
+    <!-- 60 -->
     <ScalarVariable name="mpc_max_iterations" valueReference="6" description="MPC: iteration cap of each QP solve; a solve that reaches it uses sh_add for that sample (counted in fallback_count)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="30" min="1" max="1000"/>
     </ScalarVariable>
-    <!-- 60 -->
+    <!-- 61 -->
     <ScalarVariable name="mpc_inverse" valueReference="7" description="MPC: the inverse that turns its force into a current (exact, or an ANFIS model of resources/)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="MpcInverse" start="0"/>
     </ScalarVariable>
-    <!-- 61 -->
+    <!-- 62 -->
     <ScalarVariable name="inverse_model" valueReference="0" description="Inverse model of a strategy that reads one: empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json in resources/); else a file name in resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
-    <!-- 62 -->
-    <ScalarVariable name="I_max_in_use" valueReference="50" description="The value of I_max in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 63 -->
+    <ScalarVariable name="I_max_in_use" valueReference="51" description="The value of I_max in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="A" min="1e-6"/>
     </ScalarVariable>
-    <!-- 63 -->
+    <!-- 64 -->
     <ScalarVariable name="reference_in_use" valueReference="8" description="The value of reference in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Enumeration declaredType="Reference"/>
     </ScalarVariable>
-    <!-- 64 -->
-    <ScalarVariable name="omega_o_in_use" valueReference="51" description="The value of omega_o in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="rad/s" min="1e-9"/>
-    </ScalarVariable>
     <!-- 65 -->
-    <ScalarVariable name="k_p_in_use" valueReference="52" description="The value of k_p in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="1/s2" min="0"/>
+    <ScalarVariable name="omega_o_in_use" valueReference="52" description="The value of omega_o in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s" min="1e-9"/>
     </ScalarVariable>
     <!-- 66 -->
-    <ScalarVariable name="k_d_in_use" valueReference="53" description="The value of k_d in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="1/s" min="0"/>
+    <ScalarVariable name="k_p_in_use" valueReference="53" description="The value of k_p in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/s2" min="0"/>
     </ScalarVariable>
     <!-- 67 -->
-    <ScalarVariable name="disturbance_gain_in_use" valueReference="54" description="The value of disturbance_gain in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="1" min="0"/>
+    <ScalarVariable name="k_d_in_use" valueReference="54" description="The value of k_d in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1/s" min="0"/>
     </ScalarVariable>
     <!-- 68 -->
-    <ScalarVariable name="washout_cutoff_in_use" valueReference="55" description="The value of washout_cutoff in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="rad/s" min="1e-9"/>
+    <ScalarVariable name="disturbance_gain_in_use" valueReference="55" description="The value of disturbance_gain in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="1" min="0"/>
     </ScalarVariable>
     <!-- 69 -->
+    <ScalarVariable name="washout_cutoff_in_use" valueReference="56" description="The value of washout_cutoff in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="rad/s" min="1e-9"/>
+    </ScalarVariable>
+    <!-- 70 -->
     <ScalarVariable name="saturation_aware_in_use" valueReference="2" description="The value of saturation_aware in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <!-- 70 -->
-    <ScalarVariable name="b0_in_use" valueReference="56" description="The value of b0 in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 71 -->
+    <ScalarVariable name="b0_in_use" valueReference="57" description="The value of b0 in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/kg"/>
     </ScalarVariable>
-    <!-- 71 -->
-    <ScalarVariable name="sh_add_crossover_in_use" valueReference="57" description="The value of sh_add_crossover in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 72 -->
+    <ScalarVariable name="sh_add_crossover_in_use" valueReference="58" description="The value of sh_add_crossover in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="rad/s" min="1e-9"/>
     </ScalarVariable>
-    <!-- 72 -->
-    <ScalarVariable name="lqr_q_stroke_in_use" valueReference="58" description="The value of lqr_q_stroke in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 73 -->
+    <ScalarVariable name="lqr_q_stroke_in_use" valueReference="59" description="The value of lqr_q_stroke in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/s4" min="1e-12"/>
     </ScalarVariable>
-    <!-- 73 -->
-    <ScalarVariable name="lqr_r_force_in_use" valueReference="59" description="The value of lqr_r_force in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 74 -->
+    <ScalarVariable name="lqr_r_force_in_use" valueReference="60" description="The value of lqr_r_force in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/kg2" min="1e-18"/>
     </ScalarVariable>
-    <!-- 74 -->
-    <ScalarVariable name="mpc_q_stroke_in_use" valueReference="60" description="The value of mpc_q_stroke in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 75 -->
+    <ScalarVariable name="mpc_q_stroke_in_use" valueReference="61" description="The value of mpc_q_stroke in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/s4" min="0"/>
     </ScalarVariable>
-    <!-- 75 -->
-    <ScalarVariable name="mpc_r_force_in_use" valueReference="61" description="The value of mpc_r_force in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 76 -->
+    <ScalarVariable name="mpc_r_force_in_use" valueReference="62" description="The value of mpc_r_force in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/kg2" min="1e-15"/>
     </ScalarVariable>
-    <!-- 76 -->
-    <ScalarVariable name="mpc_r_rate_in_use" valueReference="62" description="The value of mpc_r_rate in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 77 -->
+    <ScalarVariable name="mpc_r_rate_in_use" valueReference="63" description="The value of mpc_r_rate in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1/kg2" min="0"/>
     </ScalarVariable>
-    <!-- 77 -->
-    <ScalarVariable name="mpc_road_intensity_in_use" valueReference="63" description="The value of mpc_road_intensity in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 78 -->
+    <ScalarVariable name="mpc_road_intensity_in_use" valueReference="64" description="The value of mpc_road_intensity in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m2/s" min="1e-12"/>
     </ScalarVariable>
-    <!-- 78 -->
-    <ScalarVariable name="mpc_force_intensity_in_use" valueReference="64" description="The value of mpc_force_intensity in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <!-- 79 -->
+    <ScalarVariable name="mpc_force_intensity_in_use" valueReference="65" description="The value of mpc_force_intensity in use: as written, or as the preset overrides it" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N2.s" min="0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -408,7 +412,6 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
-      <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
       <Unknown index="65"/>
@@ -425,6 +428,7 @@
       <Unknown index="76"/>
       <Unknown index="77"/>
       <Unknown index="78"/>
+      <Unknown index="79"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

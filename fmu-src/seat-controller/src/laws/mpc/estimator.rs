@@ -36,6 +36,18 @@ impl Measurement {
         let (c, d) = model.acceleration(k);
         Measurement { c, d, y, r }
     }
+
+    /// The cab's acceleration, whose road-velocity share `e_c ż_0` (the tyre's damping) the
+    /// model leaves out: noise of variance `e_c² road_velocity_variance` on top of `r`.
+    pub fn cab_acceleration(
+        model: &PlantModel,
+        y: f64,
+        r: f64,
+        road_velocity_variance: f64,
+    ) -> Self {
+        let road = model.e[CAB_VELOCITY].powi(2) * road_velocity_variance;
+        Self::acceleration(model, CAB_VELOCITY, y, r + road)
+    }
 }
 
 /// The estimate and its covariance, read from and written to a law's memory.
@@ -113,6 +125,71 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
     use seat_cab::PlantParams;
 
+    fn normals(seed: u64) -> impl FnMut() -> f64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        move || {
+            let (a, b): (f64, f64) = (rng.gen_range(1e-12..1.0), rng.gen_range(0.0..1.0));
+            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+        }
+    }
+
+    /// The mean normalised estimation error squared of a filter on the stroke and the cab
+    /// accelerometer, on the model driven by a road velocity held over each step (as the plant's
+    /// road is) that the cab's acceleration carries, told `road_velocity_variance`.
+    fn cab_nees(road_velocity_variance: f64) -> f64 {
+        let model = PlantModel::new(&PlantParams::PAPER);
+        let (h, w_road): (f64, f64) = (1e-3, 4e-4);
+        let sigma_road = (w_road / h).sqrt(); // a white velocity of intensity w_road, held over h
+        let (phi, g_force, g_road) = model.discrete_with_road(h);
+        let q = model.process_noise(h, w_road, 0.0);
+        let mut normal = normals(5);
+        let (mut truth, mut buf_s, mut buf_p) = (V6::zeros(), [0.0; 6], [0.0; 36]);
+        let mut est = Estimate {
+            s: &mut buf_s,
+            p: &mut buf_p,
+        };
+        est.start(&V6::zeros(), &V6::from_element(1e-4));
+        let (r_acc, mut nees, mut n): (f64, f64, u32) = (1e-4, 0.0, 0);
+        for k in 0..50_000 {
+            let force = 50.0 * (0.013 * k as f64).sin();
+            let road_velocity = sigma_road * normal();
+            truth = phi * truth + g_force * force + g_road * road_velocity;
+            est.predict(&phi, &g_force, &q, force);
+            let (row, d) = model.acceleration(CAB_VELOCITY);
+            let cab = (row * truth)[0] + d * force + model.e[CAB_VELOCITY] * road_velocity;
+            est.update(
+                &[
+                    Measurement::of_state(STROKE, truth[STROKE] + 1e-5 * normal(), 1e-10),
+                    Measurement::cab_acceleration(
+                        &model,
+                        cab + r_acc.sqrt() * normal(),
+                        r_acc,
+                        road_velocity_variance,
+                    ),
+                ],
+                force,
+            );
+            if k > 2000 {
+                let e = truth - est.state();
+                let p = M6::from_row_slice(est.p);
+                nees += (e.transpose() * p.try_inverse().unwrap() * e)[0];
+                n += 1;
+            }
+        }
+        nees / f64::from(n)
+    }
+
+    /// Told the road velocity's share of the cab acceleration, the filter's error is what its
+    /// covariance claims; told nothing of it, the filter trusts the cab signal and is far off.
+    #[test]
+    fn the_cab_acceleration_carries_the_road_velocity() {
+        let told = cab_nees(4e-4 / 1e-3);
+        let untold = cab_nees(0.0);
+        eprintln!("NEES told {told}, untold {untold} (6 expected)");
+        assert!((4.0..8.0).contains(&told), "{told}");
+        assert!(untold > 5.0 * told, "{untold}");
+    }
+
     /// On the model itself driven by white road velocity, the filter's error is what its covariance
     /// claims: the normalised estimation error squared near the state dimension, per state near 1.
     #[test]
@@ -123,11 +200,7 @@ mod tests {
         let w_road = 4e-4;
         let q = model.process_noise(h, w_road, 0.0);
         let chol = q.cholesky().unwrap().l();
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let mut normal = || {
-            let (a, b): (f64, f64) = (rng.gen_range(1e-12..1.0), rng.gen_range(0.0..1.0));
-            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-        };
+        let mut normal = normals(3);
         let (mut truth, mut buf_s, mut buf_p) = (V6::zeros(), [0.0; 6], [0.0; 36]);
         let mut est = Estimate {
             s: &mut buf_s,

@@ -69,6 +69,9 @@ pub struct MpcParams {
     pub road_intensity: f64,
     /// Kalman filter: intensity of the white error of the damper force \[N² s\].
     pub force_intensity: f64,
+    /// Kalman filter: variance of the road velocity \[m²/s²\], whose share of the cab's
+    /// acceleration (tyre damping × `ż_0` / cab mass) the model's output leaves out.
+    pub road_velocity_variance: f64,
     /// Kalman filter: least variance of an acceleration, a velocity, the stroke (added to the
     /// measurement noise the sensor configuration declares).
     pub r_acceleration: f64,
@@ -88,6 +91,7 @@ impl MpcParams {
         r_rate: 1e-7,
         road_intensity: 4e-4,
         force_intensity: 4.0,
+        road_velocity_variance: 1e-3,
         r_acceleration: 1e-4,
         r_velocity: 1e-8,
         r_stroke: 1e-10,
@@ -156,6 +160,14 @@ pub(crate) const ROWS: &[Param] = &[
         "MPC's Kalman filter: intensity of the white error of the damper force it assumes",
         |p| p.mpc.force_intensity,
         |p, v| p.mpc.force_intensity = v,
+    ),
+    real(
+        "mpc_road_velocity_variance",
+        "m2/s2",
+        Some(0.0),
+        "MPC's Kalman filter: variance of the road velocity, whose share of the cab acceleration (c_c/m_c times it) the model leaves out, used with the cab accelerometer (the road velocity of ISO 8608 class D has about 4e-3 at 1 m/s, 1.6e-2 at 2 m/s; 1e-3 did best on both, being correlated in time)",
+        |p| p.mpc.road_velocity_variance,
+        |p, v| p.mpc.road_velocity_variance = v,
     ),
     real(
         "mpc_r_acceleration",
@@ -435,11 +447,11 @@ impl Mpc {
                     p.sensing.r_stroke + m.r_stroke,
                 );
                 if p.sensing.cab_accelerometer {
-                    out[2] = Measurement::acceleration(
+                    out[2] = Measurement::cab_acceleration(
                         &self.model,
-                        CAB_VELOCITY,
                         s.accelerations[1],
                         r_a,
+                        m.road_velocity_variance,
                     );
                     3
                 } else {

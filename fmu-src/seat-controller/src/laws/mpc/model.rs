@@ -66,6 +66,22 @@ impl PlantModel {
         )
     }
 
+    /// The map over `h` with `F` and the road velocity `ż_0` held: `s⁺ = Φ s + Γ F + Γ_e ż_0` (the
+    /// plant's road is linear over each step; tests drive the model so).
+    #[cfg(test)]
+    pub fn discrete_with_road(&self, h: f64) -> (M6, V6, V6) {
+        let mut aug = SMatrix::<f64, 8, 8>::zeros();
+        aug.fixed_view_mut::<6, 6>(0, 0).copy_from(&(self.a * h));
+        aug.fixed_view_mut::<6, 1>(0, 6).copy_from(&(self.b * h));
+        aug.fixed_view_mut::<6, 1>(0, 7).copy_from(&(self.e * h));
+        let m = aug.expm();
+        (
+            m.fixed_view::<6, 6>(0, 0).into_owned(),
+            m.fixed_view::<6, 1>(0, 6).into_owned(),
+            m.fixed_view::<6, 1>(0, 7).into_owned(),
+        )
+    }
+
     /// The covariance added over `h` by white road velocity of intensity `w_road` \[m²/s\] and white
     /// force error of intensity `w_force` \[N² s\]: `∫₀ʰ e^{Aτ} G Gᵀ e^{Aᵀτ} dτ` (Van Loan 1978).
     pub fn process_noise(&self, h: f64, w_road: f64, w_force: f64) -> M6 {
@@ -97,16 +113,7 @@ mod tests {
         plant.set_state(PlantState::REST);
         let h = 1e-3;
         let mut s = V6::zeros();
-        let mut aug = SMatrix::<f64, 8, 8>::zeros();
-        aug.fixed_view_mut::<6, 6>(0, 0).copy_from(&(model.a * h));
-        aug.fixed_view_mut::<6, 1>(0, 6).copy_from(&(model.b * h));
-        aug.fixed_view_mut::<6, 1>(0, 7).copy_from(&(model.e * h));
-        let m = aug.expm();
-        let (phi, gf, ge) = (
-            m.fixed_view::<6, 6>(0, 0).into_owned(),
-            m.fixed_view::<6, 1>(0, 6).into_owned(),
-            m.fixed_view::<6, 1>(0, 7).into_owned(),
-        );
+        let (phi, gf, ge) = model.discrete_with_road(h);
         for k in 0..3000 {
             let t = k as f64 * h;
             let z0 = |t: f64| 0.02 * (7.0 * t).sin() + 0.01 * (23.0 * t).sin();
