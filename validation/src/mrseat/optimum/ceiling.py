@@ -147,7 +147,8 @@ class DecisionSolver:
             damped = h + mu * np.diag(np.diag(h) + 1e-12)
             d = box_qp(damped, g, -u, self.i_max - u)
             rt = np.asarray(self._residuals(*args, u + d)).ravel()
-            new = float(rt @ rt) / self.samples
+            with np.errstate(over="ignore"):  # a diverging trial is refused just below
+                new = float(rt @ rt) / self.samples
             if np.isfinite(new) and new < cost:
                 u, mu = u + d, mu * 0.3
                 done = cost - new < self.TOLERANCE * cost
