@@ -4,12 +4,14 @@ skyhook on the same window, and its current schedule replayed through the FMUs m
 cost the NLP claims within 1 %."""
 
 import json
+from concurrent.futures import ProcessPoolExecutor
 
+import casadi as ca
 import numpy as np
 import pytest
 from mrseat import bouc_wen_ref, catalogue, fmu_slaves, interface, roads, scenarios
 from mrseat.optimum import __main__ as cli
-from mrseat.optimum import baselines, smoothing
+from mrseat.optimum import baselines, jit, smoothing
 from mrseat.optimum.model import MM, ROAD_STEP
 from mrseat.optimum.nlp import OptimumError, Settings
 from mrseat.optimum.windows import solve_span
@@ -433,3 +435,23 @@ def test_the_ceiling_runs_on_the_optimums_road(tmp_path):
     assert ceiling_road.t[np.argmax(bump)] == pytest.approx(7.0, abs=2e-3)
     with pytest.raises(ValueError, match="longer than the optimum's road"):
         ceiling_matrix.road_of("v1_shock", 0, tmp_path, 12.0)
+
+
+_KEPT = []  # a worker's compiled functions, alive until it ends (as the ceiling's solvers)
+
+
+def _compiled_in_a_worker() -> float:
+    """A compiled function built and evaluated in a pool's worker, kept as the ceiling's are."""
+    x = ca.MX.sym("x")
+    _KEPT.append(ca.Function("f", [x], [x * x], jit.options("-O1")))
+    return float(_KEPT[-1](3.0))
+
+
+def test_compiled_functions_leave_no_file_behind(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    with jit.scratch() as scratch:
+        with ProcessPoolExecutor(1) as pool:
+            assert pool.submit(_compiled_in_a_worker).result() == 9.0
+        assert any(scratch.iterdir())  # the compiler's files went here
+    assert not scratch.exists()
+    assert list(tmp_path.iterdir()) == []

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from .jit import options as jit_options
 from .model import ROAD_STEP, Model
 from .nlp import OptimumError
 from .windows import Replay
@@ -114,13 +115,7 @@ class DecisionSolver:
             ca.repmat(eps, 1, n * m),
         )
         r = (a_w if model.wk else acc).T
-        opts = {}
-        if jit:
-            opts = {
-                "jit": True,
-                "compiler": "shell",
-                "jit_options": {"flags": ["-O2"], "verbose": False},
-            }
+        opts = jit_options("-O2") if jit else {}
         self._residuals = ca.Function("r", [s0, road, eps, u], [r], opts)
         self._jacobian = ca.Function(
             "rj", [s0, road, eps, u], [r, ca.jacobian(r, u)], opts

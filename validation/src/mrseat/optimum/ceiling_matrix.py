@@ -36,6 +36,7 @@ from mrseat.seat_model import SeatParams
 
 from . import baselines, ceiling
 from .__main__ import road_scenario
+from .jit import scratch as jit_scratch
 from .matrix import DROP, ROADS
 from .matrix import DURATION as SPAN
 from .model import MM, ROAD_STEP
@@ -168,7 +169,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         runs = plan(a.seed, a.full)
     a.out.mkdir(parents=True, exist_ok=True)
     records = {}
-    with ProcessPoolExecutor(a.jobs) as pool:
+    with jit_scratch(), ProcessPoolExecutor(a.jobs) as pool:
         longest_first = sorted(runs, key=lambda r: -r.horizon)
         futures = {
             pool.submit(solve, r, a.dist, a.optimum, span, drop, jit): r

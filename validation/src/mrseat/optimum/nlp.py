@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from . import jit
 from .model import ROAD_STEP, Model
 
 EPS_CONTINUATION = (1.0, 0.3, 0.1, 0.05)  # mm/s; a small width at once stalls IPOPT
@@ -128,13 +129,7 @@ class WindowSolver:
         }
         if self.settings.jit:
             # Compiled derivatives: the Hessian of the mapped RK4 steps dominates else.
-            opts.update(
-                {
-                    "jit": True,
-                    "compiler": "shell",
-                    "jit_options": {"flags": ["-O1"], "verbose": False},
-                }
-            )
+            opts.update(jit.options("-O1"))
         if warm:
             opts.update(
                 {
