@@ -66,10 +66,21 @@ def test_variants_of_one_strategy_are_told_apart_by_marker():
         figures.MassCurve("MPC", "mpc", masses, 0.4 + 0 * masses, variant)
         for variant in ("sensors = realistic", "sensors = realistic + cab")
     ]
-    fig = figures.mass_figure([("class D, 1 m/s", curves)])
-    assert [line.get_marker() for line in fig.axes[0].lines] == ["o", "s"]
-    texts = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert texts == ["MPC", "sensors = realistic", "sensors = realistic + cab"]
+    best = figures.MassCurve(
+        "best constant", figures.BEST_PASSIVE, masses, 0.5 + 0 * masses
+    )
+    fig = figures.mass_figure([("class D, 1 m/s", [*curves, best])])
+    markers = [line.get_marker() for line in fig.axes[0].lines]
+    assert markers == ["o", "s", "None"]  # the variants' only
+    legend = fig.legends[0]
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert texts == [
+        "MPC",
+        "best constant",
+        "sensors = realistic",
+        "sensors = realistic + cab",
+    ]
+    assert [h.get_marker() for h in legend.legend_handles] == ["None", "None", "o", "s"]
     assert not figures.legend_problems(fig)
 
 

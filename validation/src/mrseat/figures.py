@@ -422,7 +422,8 @@ def against_mass(
 
 def mass_figure(panels: Sequence[tuple[str, Sequence[MassCurve]]]) -> Figure:
     """The figure of `against_mass`: colour the strategy, marker the variant, the best
-    constant current dashed; one legend of strategies and variants."""
+    constant current dashed without markers; one legend of strategies (a line of their
+    colour) and variants (their marker)."""
     markers = variant_markers(
         [c.variant for _, curves in panels for c in curves if c.key != BEST_PASSIVE]
     )
@@ -431,14 +432,11 @@ def mass_figure(panels: Sequence[tuple[str, Sequence[MassCurve]]]) -> Figure:
     entries: dict[str, object] = {}
     for ax, (title, curves) in zip(axes, panels, strict=True):
         for c in curves:
-            style = "--s" if c.key == BEST_PASSIVE else "-" + markers[c.variant]
+            dashed = c.key == BEST_PASSIVE
+            style = "--" if dashed else "-" + markers[c.variant]
             ax.plot(c.masses, c.acceleration, style, color=colour(c.key), ms=4)
-            entries.setdefault(
-                c.label,
-                Line2D(
-                    [], [], ls=style[:-1], marker=style[-1], ms=5, color=colour(c.key)
-                ),
-            )
+            line = Line2D([], [], ls="--" if dashed else "-", color=colour(c.key))
+            entries.setdefault(c.label, line)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("driver mass m_b [kg]")
         ax.set_ylabel("rms driver acceleration [m/s²]")
