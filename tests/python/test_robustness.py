@@ -1,4 +1,4 @@
-"""The robustness matrix (issue 10 item 2): the builder, the plant parameters in the scenario
+"""The robustness matrix: the builder, the plant parameters in the scenario
 identity, and the report section on a tiny synthetic matrix (ratios checked by hand)."""
 
 import csv

@@ -1,6 +1,7 @@
 """The sensing modes on the native master: a cab accelerometer tells the filters more, so with it
-no law does worse than without it (the road's start once made it cost 30-60 % of the MPC's gain,
-see docs/deviations.md), on a random and a shock road."""
+neither sh_add (the observation layer's estimates) nor mpc (its own filter too) does worse than
+without it, on a random and a shock road of a seed the presets were not tuned on. (A road step at
+the start once made the cab signal cost the MPC up to half its gain: docs/deviations.md.)"""
 
 from dataclasses import replace
 
@@ -11,13 +12,14 @@ from mrseat.optimum.__main__ import road_scenario
 MODES = ("realistic", "realistic_cab_accelerometer")
 # A law's rms driver acceleration with the cab accelerometer / without it, at most.
 ALLOWED = 1.01
+SEED = 7  # the presets are tuned on seeds 0-2, held out on 100-101
 
 
 def rms_by_mode(dist, strategy: str, shock: bool) -> dict[str, float]:
     controller = dist / interface.CONTROLLER_FILE
     cat = catalogue.read_catalogue(controller)
     modes = {m.tag: m for m in catalogue.sensing_modes(cat)}
-    base = road_scenario(1.0, 0, "D", shock, 11.0, 3.0)
+    base = road_scenario(1.0, SEED, "D", shock, 11.0, 3.0)
     runs = [
         replace(
             base,

@@ -212,8 +212,18 @@ mod tests {
     /// The plant starts at rest at 0: so does every road, a shock road's too.
     #[test]
     fn starts_at_the_plants_rest() {
-        for seed in 0..5 {
-            let road = Road::generate(&RoadSpec { seed, ..spec() }).unwrap();
+        let bump = Some(Bump {
+            height: 0.05,
+            length: 0.5,
+            start: 0.0,
+        });
+        for (seed, bump) in (0..5).zip([None, bump, None, bump, None]) {
+            let road = Road::generate(&RoadSpec {
+                seed,
+                bump,
+                ..spec()
+            })
+            .unwrap();
             assert_eq!(road.at(0.0), Some(0.0));
             assert!(road.z0.iter().any(|z| z.abs() > 0.01), "seed {seed}");
         }

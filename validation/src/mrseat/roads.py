@@ -17,7 +17,10 @@ Two synthesis methods:
   twice the target PSD. The first-order filter is discretised exactly (Ornstein-Uhlenbeck
   transition) and started from its stationary distribution.
 
-The rms of a class-D road is ``√(G_d(n0) n0² (1/n_min - 1/n_max))`` = 30.5 mm (harmonic,
+Either road is then shifted to start at 0, where the plant starts at rest (a constant shift changes
+no PSD).
+
+The rms about its mean of a class-D road is ``√(G_d(n0) n0² (1/n_min - 1/n_max))`` = 30.5 mm (harmonic,
 0.011-10 m⁻¹) and ``√(π G_d(n0) n0² / (2 n00))`` = 38.2 mm (filtered, n00 = 0.011): the
 low cut-off sets it.
 """

@@ -1,5 +1,5 @@
 """Seeded sensor noise and bias that the co-simulation master adds to what it feeds the
-controller (issue 9 item 5; the plant and the recorded table stay exact).
+controller (the plant and the recorded table stay exact).
 
 Accelerometers (seat and cab floor, one part each): Analog Devices ADXL357 (low-noise 3-axis
 MEMS accelerometer), data sheet Rev. A: noise spectral density 75 µg/√Hz (all axes), 0 g

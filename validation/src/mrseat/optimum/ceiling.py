@@ -125,14 +125,20 @@ class DecisionSolver:
         self.samples = n * m
 
     def cost(self, s0: np.ndarray, road: np.ndarray, u: np.ndarray) -> float:
-        r = np.asarray(self._residuals(s0, road, EPS, u)).ravel()
-        return float(r @ r) / self.samples
+        return self._mean_square(self._residuals(s0, road, EPS, u))
+
+    def _mean_square(self, residuals) -> float:
+        """The cost of ``residuals``; inf where they overflow (a diverging start or trial step,
+        which the callers refuse)."""
+        r = np.asarray(residuals).ravel()
+        with np.errstate(over="ignore", invalid="ignore"):
+            return float(r @ r) / self.samples
 
     def _lm(self, args, u: np.ndarray) -> tuple[np.ndarray, float, int, bool]:
         scale = 2.0 / self.samples
         r, j = (np.asarray(x) for x in self._jacobian(*args, u))
         r = r.ravel()
-        cost = float(r @ r) / self.samples
+        cost = self._mean_square(r)
         if not (np.isfinite(cost) and np.all(np.isfinite(j))):
             return u, np.inf, 0, False  # the model diverges from this start
         mu = 1.0
@@ -141,9 +147,7 @@ class DecisionSolver:
             h = scale * (j.T @ j)
             damped = h + mu * np.diag(np.diag(h) + 1e-12)
             d = box_qp(damped, g, -u, self.i_max - u)
-            rt = np.asarray(self._residuals(*args, u + d)).ravel()
-            with np.errstate(over="ignore"):  # a diverging trial is refused just below
-                new = float(rt @ rt) / self.samples
+            new = self._mean_square(self._residuals(*args, u + d))
             if np.isfinite(new) and new < cost:
                 u, mu = u + d, mu * 0.3
                 done = cost - new < self.TOLERANCE * cost

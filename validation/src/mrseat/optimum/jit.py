@@ -31,7 +31,9 @@ def options(flags: str) -> dict:
 @contextmanager
 def scratch() -> Iterator[Path]:
     """A scratch directory for the compiled functions of this block and of the processes it
-    starts, removed with everything in it at the block's end (end the workers inside it)."""
+    starts, removed with everything in it at the block's end: start and end the workers inside
+    it, keep no function compiled inside it beyond it, and use it from one thread (it is told
+    through the environment)."""
     previous = os.environ.get(ENV)
     with tempfile.TemporaryDirectory(prefix="mrseat-jit-") as d:
         os.environ[ENV] = d

@@ -1,4 +1,4 @@
-"""Section: the robustness matrix (docs/equations.md, issue 10 item 2). Every controller, at the FMU's
+"""Section: the robustness matrix (docs/equations.md). Every controller, at the FMU's
 defaults (tuned for 80 kg on class D), against each case's own best constant current: the
 ratio of their rms driver accelerations, worst case and median over the cases, and the rms
 driver acceleration against the driver mass."""

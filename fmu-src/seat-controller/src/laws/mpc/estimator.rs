@@ -37,8 +37,8 @@ impl Measurement {
         Measurement { c, d, y, r }
     }
 
-    /// The cab's acceleration, whose road-velocity share `e_c ż_0` (the tyre's damping) the
-    /// model leaves out: noise of variance `e_c² road_velocity_variance` on top of `r`.
+    /// The cab's acceleration, whose road-velocity share `e_c ż_0` (the damping of the cab's mount
+    /// on the road) the model leaves out: noise of variance `e_c² road_velocity_variance` on top of `r`.
     pub fn cab_acceleration(
         model: &PlantModel,
         y: f64,
