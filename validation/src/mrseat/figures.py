@@ -433,10 +433,10 @@ def mass_figure(panels: Sequence[tuple[str, Sequence[MassCurve]]]) -> Figure:
     for ax, (title, curves) in zip(axes, panels, strict=True):
         for c in curves:
             dashed = c.key == BEST_PASSIVE
-            style = "--" if dashed else "-" + markers[c.variant]
-            ax.plot(c.masses, c.acceleration, style, color=colour(c.key), ms=4)
-            line = Line2D([], [], ls="--" if dashed else "-", color=colour(c.key))
-            entries.setdefault(c.label, line)
+            ls = "--" if dashed else "-"
+            marker = "" if dashed else markers[c.variant]
+            ax.plot(c.masses, c.acceleration, ls + marker, color=colour(c.key), ms=4)
+            entries.setdefault(c.label, Line2D([], [], ls=ls, color=colour(c.key)))
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("driver mass m_b [kg]")
         ax.set_ylabel("rms driver acceleration [m/s²]")

@@ -34,13 +34,17 @@ def fmu_metrics(
 
 
 def controllers(
-    scenario: scenarios.Scenario, dist: Path
+    scenario: scenarios.Scenario,
+    dist: Path,
+    strategies: Sequence[str] | None = None,
 ) -> dict[str, dict[str, dict[str, object]]]:
-    """Every strategy at the FMU's defaults in every sensing mode (`catalogue.sensing_modes`)
-    on ``scenario``'s road, metrics after its ``drop_first``: ``{mode: {strategy: metrics}}``."""
+    """Every strategy (or those named) at the FMU's defaults in every sensing mode
+    (`catalogue.sensing_modes`) on ``scenario``'s road, metrics after its ``drop_first``:
+    ``{mode: {strategy: metrics}}``."""
     damper, controller = fmu_slaves.find_fmus(dist)
     cat = catalogue.read_catalogue(controller)
     modes = catalogue.sensing_modes(cat)
+    chosen = [s for s in cat.strategies if strategies is None or s.name in strategies]
     runs = [
         replace(
             scenario,
@@ -51,7 +55,7 @@ def controllers(
             sensor_noise=mode.sensor_noise,
         )
         for mode in modes
-        for s in cat.strategies
+        for s in chosen
     ]
     results = iter(
         native.run_chunk(
@@ -65,7 +69,7 @@ def controllers(
     out: dict[str, dict[str, dict[str, object]]] = {}
     for mode in modes:
         out[mode.tag] = {}
-        for s in cat.strategies:
+        for s in chosen:
             r = next(results)
             if r.status != "ok":
                 raise native.NativeError(f"{r.scenario.name}: {r.error}")
