@@ -76,7 +76,29 @@ fn direct(strategy: Strategy, model: Option<anfis::Anfis>, samples: &[[f64; 5]])
     start.elapsed().as_nanos() as f64 / samples.len() as f64
 }
 
-/// Mean and largest ns per step through the ABI.
+/// An initialised SeatController instance running `strategy`.
+fn instance(
+    import: &fmi::fmi2::import::Fmi2Import,
+    strategy: Strategy,
+) -> fmi::fmi2::instance::InstanceCS {
+    let md = import.model_description();
+    let mut c = import.instantiate_cs("bench", false, false).unwrap();
+    c.setup_experiment(None, 0.0, None).unwrap();
+    c.set_integer(
+        &[md.model_variable_by_name("strategy")
+            .unwrap()
+            .value_reference],
+        &[strategy.code()],
+    )
+    .unwrap();
+    Common::enter_initialization_mode(&mut c).unwrap();
+    Common::exit_initialization_mode(&mut c).unwrap();
+    c
+}
+
+/// Mean ns per step through the ABI, and the largest single step from a second run of the same
+/// samples that times every step (apart, so that the mean does not carry two clock reads per step
+/// that the direct loop does not make: about 65 ns on the 2-core machine).
 fn through_fmi(
     import: &fmi::fmi2::import::Fmi2Import,
     strategy: Strategy,
@@ -86,16 +108,19 @@ fn through_fmi(
     let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
     let inputs: Vec<u32> = INPUTS.iter().map(|n| vr(n)).collect();
     let current = [vr("current")];
-    let mut c = import.instantiate_cs("bench", false, false).unwrap();
-    c.setup_experiment(None, 0.0, None).unwrap();
-    c.set_integer(&[vr("strategy")], &[strategy.code()])
-        .unwrap();
-    Common::enter_initialization_mode(&mut c).unwrap();
-    Common::exit_initialization_mode(&mut c).unwrap();
     let mut out = [0.0];
     let mut sum = 0.0;
-    let mut largest = 0.0f64;
+    let mut c = instance(import, strategy);
     let start = Instant::now();
+    for (k, m) in samples.iter().enumerate() {
+        c.set_real(&inputs, black_box(m)).unwrap();
+        c.get_real(&current, &mut out).unwrap();
+        c.do_step(k as f64 * H, H, true).unwrap();
+        sum += out[0];
+    }
+    let mean = start.elapsed().as_nanos() as f64 / samples.len() as f64;
+    let mut c = instance(import, strategy);
+    let mut largest = 0.0f64;
     for (k, m) in samples.iter().enumerate() {
         let t = Instant::now();
         c.set_real(&inputs, black_box(m)).unwrap();
@@ -105,10 +130,7 @@ fn through_fmi(
         sum += out[0];
     }
     black_box(sum);
-    (
-        start.elapsed().as_nanos() as f64 / samples.len() as f64,
-        largest,
-    )
+    (mean, largest)
 }
 
 fn main() {
