@@ -291,7 +291,14 @@ def built(tmp_path_factory) -> dict[str, object]:
     _write_sweep(root / "sweep")
     out = root / "out"
     out.mkdir()
-    (out / "timings.json").write_text(json.dumps({"train": 12.5, "sweep": 30.0}))
+    (out / "timings.json").write_text(
+        json.dumps(
+            {
+                "train": {"wall_s": 12, "cpu_s": 20},
+                "sweep": {"wall_s": 30, "cpu_s": 45},
+            }
+        )
+    )
     md, page = build.write_report(root / "models", root / "damper", root / "sweep", out)
     return {"root": root, "out": out, "md": md.read_text(), "html": page.read_text()}
 
@@ -532,7 +539,8 @@ def test_failed_runs_and_timings(built):
     (row,) = _rows(md, FAILED["name"])
     assert row[1:] == ["17", "0.017", FAILED["error"]]
     assert f"Runs of the sweep: {n + 1} ({n} ok, 1 failed, 0 skipped)" in md
-    assert _rows(md, "**total**")[0][1] == "**42.5**"
+    assert _rows(md, "train")[0][1:] == ["12", "20", "1.67"]
+    assert _rows(md, "**total**")[0][1:] == ["**42**", "**65**", "**1.55**"]
 
 
 def test_comfort_travel_has_every_controller_and_the_passive_curve(built, monkeypatch):

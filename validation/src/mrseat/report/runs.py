@@ -46,17 +46,45 @@ def failed(doc: Doc, inp: Inputs) -> None:
 def timings(doc: Doc, inp: Inputs) -> None:
     path = inp.out / "timings.json"
     data = read_json(path)
+
+    def number(x) -> bool:
+        return isinstance(x, (int, float)) and not isinstance(x, bool)
+
     if not isinstance(data, dict) or not all(
-        isinstance(v, (int, float)) and not isinstance(v, bool) for v in data.values()
+        isinstance(v, dict) and number(v.get("wall_s")) and number(v.get("cpu_s"))
+        for v in data.values()
     ):
-        raise Unavailable(f"`{path}` is not an object of stage: seconds")
-    rows = [[str(k), f"{v:.1f}"] for k, v in data.items()]
-    rows.append(["**total**", f"**{sum(data.values()):.1f}**"])
-    doc.table(["stage", "wall time [s]"], rows)
+        raise Unavailable(
+            f"`{path}` is not an object of stage: {{wall_s, cpu_s}} (seconds)"
+        )
+    rows = [
+        [
+            str(k),
+            f"{v['wall_s']:.0f}",
+            f"{v['cpu_s']:.0f}",
+            f"{v['cpu_s'] / max(v['wall_s'], 1):.2f}",
+        ]
+        for k, v in data.items()
+    ]
+    wall = sum(v["wall_s"] for v in data.values())
+    cpu = sum(v["cpu_s"] for v in data.values())
+    rows.append(
+        [
+            "**total**",
+            f"**{wall:.0f}**",
+            f"**{cpu:.0f}**",
+            f"**{cpu / max(wall, 1):.2f}**",
+        ]
+    )
+    doc.table(["stage", "wall time [s]", "CPU time [s]", "cores busy"], rows)
+    doc.para(
+        "CPU time is user + system time of the stage's processes (bash's `times`); "
+        "cores busy = CPU / wall (the machine's cores bound it)."
+    )
 
 
 def runs_section(doc: Doc, inp: Inputs) -> None:
     doc.heading(1, "Sweep runs that failed or were skipped")
     part(doc, inp, failed)
-    doc.heading(1, "Wall time of each stage")
+    doc.heading(1, "Wall and CPU time of each stage")
     part(doc, inp, timings)
