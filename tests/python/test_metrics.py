@@ -16,6 +16,7 @@ from mrseat.metrics import (
     vdv,
     weighted_rms,
     wk_filter,
+    wk_filter_rows,
     wk_magnitude,
     wk_sos,
     wk_zpk,
@@ -89,6 +90,24 @@ def test_weighting_removes_dc_and_scales_a_sine():
     _, a_w = drop_initial(t, wk_filter(a, fs), 15.0)
     assert rms(a_w) == pytest.approx(2.0 / math.sqrt(2) * wk_magnitude(6.3), rel=1e-3)
     assert weighted_rms(a, fs) == pytest.approx(rms(wk_filter(a, fs)))
+
+
+def test_rows_filter_as_one_call_per_signal():
+    # The matrix's metrics filter three signals in one call: the same numbers, bit for bit,
+    # at the rates that interpolate (1 kHz, 500 Hz) and at one that does not (8 kHz); the
+    # shared sections are not the caller's to change.
+    rng = np.random.default_rng(3)
+    for fs in (1000.0, 500.0, 8000.0):
+        rows = rng.standard_normal((3, 4_000))
+        together = wk_filter_rows(rows, fs)
+        assert together.shape == rows.shape
+        for row, out in zip(rows, together, strict=True):
+            assert np.array_equal(out, wk_filter(row, fs))
+    sos = wk_sos(1000.0)
+    sos[:] = 0.0
+    assert np.array_equal(wk_sos(1000.0), wk_sos(1000.0)) and wk_sos(1000.0).any()
+    with pytest.raises(ValueError, match="finite non-empty 2-D"):
+        wk_filter_rows(np.array([[0.0, np.nan]]), 1000.0)
 
 
 def test_sine_rms_peak_and_crest_factor():

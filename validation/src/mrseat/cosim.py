@@ -411,14 +411,13 @@ def run_metrics(
     controller); ``comfort`` is the ISO 2631-1 label of the weighted driver acceleration."""
     fs = 1.0 / positive("step", step)
     t = np.asarray(table["time"])
-    weighted = {
-        name: metrics.wk_filter(np.asarray(table[f"{name}_acceleration"]), fs)
-        for name in ("driver", "seat", "cab")
-    }
-    stacked = np.column_stack(
-        [np.asarray(table[c]) for c in COLUMNS]
-        + [weighted["driver"], weighted["seat"], weighted["cab"]]
+    weighted = metrics.wk_filter_rows(
+        np.stack(
+            [np.asarray(table[f"{n}_acceleration"]) for n in ("driver", "seat", "cab")]
+        ),
+        fs,
     )
+    stacked = np.column_stack([np.asarray(table[c]) for c in COLUMNS] + list(weighted))
     _, kept = metrics.drop_initial(t, stacked, drop_first)
     col = {c: kept[:, j] for j, c in enumerate(COLUMNS)}
     aw_driver, aw_seat, aw_cab = kept[:, -3], kept[:, -2], kept[:, -1]

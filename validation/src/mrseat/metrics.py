@@ -12,6 +12,7 @@ the output taken back at the original instants), where the bilinear residual is 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -88,7 +89,13 @@ def wk_sos(fs: float) -> np.ndarray:
     section by the bilinear transform pre-warped at its own corner frequency. Causal and
     usable as a streaming filter; its magnitude error grows as ``(f/fs)²`` (≈ 1.4 % at
     80 Hz for fs = 1 kHz, 0.35 % at 2 kHz); `wk_filter` avoids it."""
-    fs = positive("fs", fs)
+    return _wk_sos(positive("fs", fs)).copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _wk_sos(fs: float) -> np.ndarray:
+    """`wk_sos`, designed once per rate; shared, so only handed to code that reads it
+    (`scipy.signal.sosfilt` wants it writable)."""
     rows = []
     for b, a, w_ref in _wk_sections():
         # Pre-warping: the bilinear map s = K (z-1)/(z+1) with K = ω_ref / tan(ω_ref / 2fs).
@@ -106,16 +113,29 @@ def wk_filter(a: np.ndarray, fs: float) -> np.ndarray:
     by the polyphase FIR of ``scipy.signal.resample_poly`` (zero phase), then keeps every
     R-th output sample. Drop the first seconds (high-pass transient at 0.4 Hz) before
     computing statistics."""
-    a = _signal("a", a)
+    return wk_filter_rows(_signal("a", a)[np.newaxis, :], fs)[0]
+
+
+def wk_filter_rows(rows: np.ndarray, fs: float) -> np.ndarray:
+    """`wk_filter` of every row of ``rows`` (signals × samples) at once: the same numbers as
+    one call per row, in about three quarters of the time."""
+    rows = np.asarray(rows, dtype=float)
+    if rows.ndim != 2 or rows.shape[1] == 0 or not np.all(np.isfinite(rows)):
+        raise ValueError(
+            f"rows must be a finite non-empty 2-D array (signals × samples), got shape {rows.shape}"
+        )
     fs = positive("fs", fs)
     ratio = max(1, math.ceil(INTERNAL_RATE / fs))
     if ratio == 1:
-        return signal.sosfilt(wk_sos(fs), a)
+        return signal.sosfilt(_wk_sos(fs), rows, axis=1)
     # The interpolator reaches 10 input samples ahead; hold the last value there instead
     # of the zeros resample_poly would assume, so the record's end is not distorted.
-    held = np.concatenate([a, np.full(_INTERPOLATOR_REACH, a[-1])])
-    up = signal.resample_poly(held, ratio, 1)
-    return signal.sosfilt(wk_sos(fs * ratio), up)[::ratio][: a.size].copy()
+    held = np.concatenate(
+        [rows, np.repeat(rows[:, -1:], _INTERPOLATOR_REACH, axis=1)], axis=1
+    )
+    up = signal.resample_poly(held, ratio, 1, axis=1)
+    out = signal.sosfilt(_wk_sos(fs * ratio), up, axis=1)
+    return out[:, ::ratio][:, : rows.shape[1]].copy()
 
 
 def rms(x: np.ndarray) -> float:
