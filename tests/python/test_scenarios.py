@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from mrseat import catalogue, interface, roads, scenarios, sweep
+from mrseat import catalogue, interface, native, roads, scenarios, sweep
 from mrseat.scenarios import (
     PASSIVE_CURRENTS,
     Scenario,
@@ -267,7 +267,8 @@ def test_sweep_isolates_failures(tmp_path, damper_fmu_path, capsys):
     )  # no SeatController.fmu here
     short = {"speed": 2.0, "seed": 3, "duration": 2.0, "drop_first": 0.5}
     scenarios = [
-        Scenario(name="good", current=1.0, **short),
+        # Another road: sorted by road, it runs last.
+        Scenario(name="good", current=1.0, **(short | {"seed": 4})),
         Scenario(name="diverges", current=3.0, step=0.02, **short),
         Scenario(
             name="refused", current=1.0, damper={"I_max": 2.9, "tau": -1.0}, **short
@@ -278,6 +279,8 @@ def test_sweep_isolates_failures(tmp_path, damper_fmu_path, capsys):
     result = sweep.run_sweep(
         scenarios, dist, tmp_path / "out", workers=2, series=["good*"]
     )
+    # Chunked by road, reported in the given order.
+    assert [r.name for r in result.records] == [s.name for s in scenarios]
     status = {r.name: r.status for r in result.records}
     assert status == {
         "good": "ok",
@@ -443,6 +446,14 @@ def test_the_default_matrix_runs_every_preset_and_sensor_mode_of_the_fmu():
     assert all(
         s.sensor_noise == (s.controller["sensors"] != "ideal") for s in controlled
     )
+    # The sweep chunks by road: one key per road the native master generates.
+    generated = {}
+    for sc in matrix:
+        generated.setdefault(sweep.road_key(sc), set()).add(
+            json.dumps(native._road(sc, Path("unused")), sort_keys=True)
+        )
+    assert all(len(v) == 1 for v in generated.values())
+    assert len({next(iter(v)) for v in generated.values()}) == len(generated) == 20
     # An FMU without these parameters: one plain variant.
     plain = catalogue.Catalogue("no enumerations", {}, (), ())
     assert catalogue.matrix_variants(plain, quick=False) == [scenarios.Variant()]

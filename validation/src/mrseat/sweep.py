@@ -258,6 +258,21 @@ def _fmu_file(fmu: Path, name: str) -> bytes:
         return z.read(name)
 
 
+def road_key(s: Scenario) -> tuple:
+    """What the road of ``s`` is made of: scenarios with one key run on the same road."""
+    r = s.road
+    return (
+        r.road_method,
+        r.road_class,
+        r.speed,
+        r.shock,
+        r.bump,
+        s.duration,
+        r.road_rate,
+        s.seed,
+    )
+
+
 def run_sweep(
     scenarios: Sequence[Scenario],
     dist: str | Path,
@@ -289,7 +304,10 @@ def run_sweep(
     keep = [
         s.name for s in scenarios if any(fnmatch.fnmatchcase(s.name, p) for p in series)
     ]
-    chunks = [scenarios[i : i + CHUNK] for i in range(0, len(scenarios), CHUNK)]
+    # Chunk-mates share roads: a chunk generates each of its distinct roads once (the Table 4
+    # matrix: 1040 generations of its 20 roads in the given order, 215 sorted).
+    ordered = sorted(scenarios, key=road_key)
+    chunks = [ordered[i : i + CHUNK] for i in range(0, len(ordered), CHUNK)]
     start = time.perf_counter()
     client, local = cluster.client(scheduler, workers)
     records: dict[str, RunRecord] = {}
