@@ -1,6 +1,6 @@
 """Independent check of the trained inverse models: anfis-toolbox's TSK ANFIS built with the
 parameters of our model files gives the same outputs as the Rust forward pass (recorded in
-``models/<stem>_predictions.csv`` by ``export train``) within rtol 1e-7."""
+``models/<stem>_predictions.csv`` by ``train``) within rtol 1e-7."""
 
 import csv
 import json

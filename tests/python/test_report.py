@@ -238,7 +238,7 @@ def _write_models(d: Path) -> None:
             "trainer,run,seed,evaluations,iterations_run,seconds,rmse_current_train\n"
             f"{stem},0,2,200,20,1.5,{cur}\n{stem},1,3,180,18,1.4,{1.2 * cur}\n"
         )
-        # As `export train` writes it: every run with its scores (run 0 is the best).
+        # As `train` writes it: every run with its scores (run 0 is the best).
         (d / f"{stem}_runs.json").write_text(
             json.dumps(
                 [

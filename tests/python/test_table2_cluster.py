@@ -1,6 +1,6 @@
 """The Table 2 protocol on dask (`mrseat.table2_cluster`) at CI size: every run a task on a
-local cluster, the runs combined by `export combine`; a run that fails (here: every CSA run, by a
-wrapper around the `export` program that exits as a diverging training would) is recorded with
+local cluster, the runs combined by `train combine`; a run that fails (here: every CSA run, by a
+wrapper around the `train` program that exits as a diverging training would) is recorded with
 its reason, the others complete and are combined, the command exits non-zero and the report's
 Table 2 section names the failures."""
 
@@ -15,26 +15,26 @@ from mrseat.report.table2 import distributed, paper_scale
 
 
 @pytest.fixture(scope="module")
-def export_program():
-    path = REPO / table2_cluster.DEFAULT_EXPORT
+def train_program():
+    path = REPO / table2_cluster.DEFAULT_TRAIN
     if not path.is_file():
         pytest.fail(
-            f"{path} is missing: cargo build --release -p export", pytrace=False
+            f"{path} is missing: cargo build --release -p damper-inverse", pytrace=False
         )
     return path
 
 
-def test_a_failed_run_is_recorded_the_others_are_combined(tmp_path, export_program):
-    wrapper = tmp_path / "export"
+def test_a_failed_run_is_recorded_the_others_are_combined(tmp_path, train_program):
+    wrapper = tmp_path / "train"
     wrapper.write_text(
         "#!/bin/sh\n"
         'case "$*" in *"--trainer csa"*) echo "csa run: NaN in the fitness" >&2; exit 3;; esac\n'
-        f'exec {export_program} "$@"\n'
+        f'exec {train_program} "$@"\n'
     )
     wrapper.chmod(0o755)
     out = tmp_path / "models"
     args = ["--out", str(out), "--runs", "2", "--population", "2", "--iterations", "2"]
-    args += ["--trainers", "hybrid", "csa", "--workers", "1", "--export", str(wrapper)]
+    args += ["--trainers", "hybrid", "csa", "--workers", "1", "--train", str(wrapper)]
     assert table2_cluster.main(args) == 1
     record = json.loads((out / "cluster.json").read_text())
     status = {(t["trainer"], t["run"]): t for t in record["tasks"]}
@@ -65,7 +65,7 @@ def test_a_failed_run_is_recorded_the_others_are_combined(tmp_path, export_progr
     assert "population × iterations = 2 × 2" in text and "1 worker(s)" in text
     assert "| ANFIS | 2 |" in text, text
     assert any("csa run 0 failed" in m for m in doc.missing)
-    # Scored on the closed loop's demands (`export closed-loop`, which needs every trainer's
+    # Scored on the closed loop's demands (`train closed-loop`, which needs every trainer's
     # model): missing here, so the part says so and the report fails.
     assert any("closed_loop.json` does not exist" in m for m in doc.missing), (
         doc.missing

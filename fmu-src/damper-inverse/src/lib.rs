@@ -1,12 +1,16 @@
 //! The inverse damper model's data and training protocol: records simulated on the forward damper
 //! model (docs/equations.md, paper Sect. 5.1) and the Table 2 protocol over the three trainers of
 //! the `anfis` crate. Neither the damper nor the ANFIS crate knows of the other; this crate joins
-//! them.
+//! them. The `train` binary trains the models, runs the Table 2 protocol and scores models on a
+//! closed loop's demands; `stamp` records what produced a model file, for the packer to check.
 
 pub mod baselines;
+pub mod closed_loop;
 pub mod dataset;
 pub mod excitation;
 pub mod protocol;
+pub mod stamp;
+pub mod training;
 
 pub use baselines::{Baseline, baseline_scores};
 pub use dataset::{DataConfig, DataError, INPUT_NAMES, Monotonicity, Series, simulate};

@@ -1,16 +1,16 @@
 """The Table 2 protocol on a dask cluster: every independent training run (trainer × run) is one
-dask task, merged by `export combine` into what one `export train` of the whole protocol
-writes (bit-identical models, tested in export/tests/combine.rs).
+dask task, merged by `train combine` into what one `train` of the whole protocol writes
+(bit-identical models, tested in fmu-src/damper-inverse/tests/combine.rs).
 
     python -m mrseat.table2_cluster --out models [--runs 20 --population 50 --iterations 500]
-        [--workers N | --scheduler ADDRESS] [--export target/release/export]
+        [--workers N | --scheduler ADDRESS] [--train target/release/train]
     python -m mrseat.table2_cluster --out DIR --scaling [--runs 4 --population 10 ...]
 
 ``--scaling`` runs the given (shortened) protocol on local clusters of 1 and of 2 workers and
 writes their wall times to ``DIR/scaling.json`` (the runs into ``DIR/workers_<n>/``).
 
-Each task runs ``export train --trainer T --only-run K`` on a worker. The client ships the
-`export` program's bytes with the tasks (`cluster.ShippedFile`: no shared file system; the
+Each task runs ``train --trainer T --only-run K`` on a worker. The client ships the
+`train` program's bytes with the tasks (`cluster.ShippedFile`: no shared file system; the
 workers must run the client's platform and `mrseat` version) and gets the run's files back,
 into ``OUT/runs/<trainer>_r<K>/``. A task that fails (a training error such as a NaN, a worker
 that dies) is recorded with its reason in ``OUT/cluster.json``; the other runs complete and are
@@ -34,7 +34,7 @@ from mrseat import cluster
 
 TRAINERS = ("hybrid", "csa", "icsa")
 PAPER = {"runs": 20, "population": 50, "iterations": 500}
-DEFAULT_EXPORT = Path("target/release/export")
+DEFAULT_TRAIN = Path("target/release/train")
 
 
 def train_run(
@@ -46,7 +46,7 @@ def train_run(
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="mrseat-train-") as tmp:
         out = Path(tmp, "out")
-        cmd = [str(exe), "train", "--trainer", trainer, "--only-run", str(run), *args]
+        cmd = [str(exe), "--trainer", trainer, "--only-run", str(run), *args]
         done = subprocess.run(
             [*cmd, "--out", str(out)], capture_output=True, text=True, check=False
         )
@@ -210,7 +210,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--trainers", nargs="+", choices=TRAINERS, default=list(TRAINERS))
     p.add_argument("--scheduler", metavar="ADDRESS")
     p.add_argument("--workers", type=int, help="local cluster size (default: cores)")
-    p.add_argument("--export", type=Path, default=DEFAULT_EXPORT, help="the program")
+    p.add_argument("--train", type=Path, default=DEFAULT_TRAIN, help="the program")
     p.add_argument(
         "--scaling", action="store_true", help="time the protocol on 1 and 2 workers"
     )
@@ -219,19 +219,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         p.error("--runs, --population and --iterations must be at least 1")
     if a.workers is not None and a.workers < 1:
         p.error("--workers must be at least 1")
-    if not a.export.is_file():
+    if not a.train.is_file():
         p.error(
-            f"{a.export} is missing: build it with `cargo build --release -p export`"
+            f"{a.train} is missing: build it with `cargo build --release -p damper-inverse`"
         )
     train_args = ["--runs", str(a.runs), "--population", str(a.population)]
     train_args += ["--iterations", str(a.iterations), "--seed", str(a.seed)]
     if a.scaling:
-        return scaling(a.out, a.export, train_args, a.runs, a.trainers)
+        return scaling(a.out, a.train, train_args, a.runs, a.trainers)
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
         rec = run_protocol(
             a.out,
-            a.export,
+            a.train,
             train_args,
             a.runs,
             a.trainers,

@@ -7,7 +7,7 @@ wall time of each stage, as ``report.md`` and ``report.html`` (relative links to
 Inputs:
 
 - ``--models``: ``table2.json``, ``<stem>_runs.csv``, ``<stem>_history.csv`` and
-  ``<stem>_predictions.csv`` of ``export train`` (stems ``anfis``, ``csa_anfis``,
+  ``<stem>_predictions.csv`` of ``train`` (stems ``anfis``, ``csa_anfis``,
   ``icsa_anfis``);
 - ``--damper``: ``summary.json``, ``peak_forces.md``, ``hysteresis_loops.png`` of
   `mrseat.damper_validation`;
@@ -16,8 +16,8 @@ Inputs:
   time-series figures need the series of the paper's three ADRC strategies and of the best
   passive current (e.g. ``--series 'v*_s0_*'``);
 - ``--robustness``: the output of ``python -m mrseat.sweep --robustness`` (the robustness
-  section); ``--noisy-models``: ``export train --force-noise`` outputs (Table 2's noise rows);
-  ``<models>/closed_loop.json`` of ``export closed-loop`` (Table 2 on the closed loop's demands);
+  section); ``--noisy-models``: ``train --force-noise`` outputs (Table 2's noise rows);
+  ``<models>/closed_loop.json`` of ``train closed-loop`` (Table 2 on the closed loop's demands);
 - ``<out>/timings.json``: ``{"stage": seconds}``, written by ``validation/run``.
 
 An input directory or file that does not exist (or holds no run) is an expected missing

@@ -108,7 +108,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m mrseat.report", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("--models", default="models", help="export train's output")
+    parser.add_argument("--models", default="models", help="train's output")
     parser.add_argument(
         "--damper", default="validation/out/damper", help="damper validation output"
     )
@@ -125,7 +125,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         metavar="DIR",
         action="append",
         default=[],
-        help="export train --force-noise output, for Table 2's noise rows (repeatable)",
+        help="train --force-noise output, for Table 2's noise rows (repeatable)",
     )
     parser.add_argument("--out", default="validation/out", help="output directory")
     parser.add_argument(

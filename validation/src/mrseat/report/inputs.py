@@ -20,7 +20,7 @@ class Inputs:
     sweep_dir: Path
     out: Path
     robustness_dir: Path | None = None  # the robustness sweep (`--robustness`), if run
-    noisy_models: tuple[Path, ...] = ()  # `export train --force-noise` outputs
+    noisy_models: tuple[Path, ...] = ()  # `train --force-noise` outputs
     ssp: Path = Path("validation/out/ssp")
     optimum: Path | None = None  # `python -m mrseat.optimum.matrix` output, if run
     paper_scale: Path | None = None  # `mrseat.table2_cluster` at the paper's protocol

@@ -160,7 +160,7 @@ def _baseline_rows(t2: Mapping, where: str) -> list[dict]:
     rows = t2.get("baselines")
     if not isinstance(rows, list) or not rows:
         raise Unavailable(
-            f"`{where}` has no `baselines` (written by `export train` since the "
+            f"`{where}` has no `baselines` (written by `train` since the "
             "baselines were added; retrain)"
         )
     return rows
@@ -230,7 +230,7 @@ def closed_loop(doc: Doc, inp: Inputs) -> None:
         for m in sorted(cl["models"], key=lambda m: m["current_rmse"])
     ]
     doc.para(
-        "On what the closed loop asks (`export closed-loop`, from `"
+        "On what the closed loop asks (`train closed-loop`, from `"
         f"{Path(cl['series']).name}`, {cl['samples']} steps of strategy adrc_exact): each "
         "model predicts from (x, ẋ, F_demand, I(k−1)) the current the exact inverse "
         f"commanded (clamped to [0, {cl['i_max']:g}] A as the controller clamps); "
@@ -274,7 +274,7 @@ def noise(doc: Doc, inp: Inputs) -> None:
     if not inp.noisy_models:
         raise Unavailable(
             "no training with force noise given (`--noisy-models DIR`, the output of "
-            "`export train --force-noise FRACTION --out DIR`)"
+            "`train --force-noise FRACTION --out DIR`)"
         )
     noisy = [read_json(d / "table2.json") for d in inp.noisy_models]
     runs = {t2["plan"]["runs"] for t2 in noisy}
@@ -316,11 +316,11 @@ def noise(doc: Doc, inp: Inputs) -> None:
 
 def distributed(doc: Doc, inp: Inputs) -> None:
     """How the protocol ran when it ran on dask (`mrseat.table2_cluster`), and the 1 vs 2
-    workers timing; absent for a protocol trained by `export train` in one process."""
+    workers timing; absent for a protocol trained by `train` in one process."""
     path = inp.models / "cluster.json"
     if not path.is_file():
         doc.para(
-            "These models were trained in one process (`export train`); "
+            "These models were trained in one process (`train`); "
             "`python -m mrseat.table2_cluster` runs the protocol on dask and writes "
             "`cluster.json` beside its models."
         )

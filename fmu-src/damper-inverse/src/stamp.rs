@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::{Budget, DataConfig};
 use anyhow::{Context, Result, bail};
-use damper_inverse::{Budget, DataConfig};
 use mr_damper::DamperParams;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -90,7 +90,7 @@ pub fn write(model: &Path, producer: Producer) -> Result<()> {
 /// every field that differs.
 pub fn check(model: &Path) -> Result<()> {
     let path = path_of(model);
-    let retrain = "retrain it: cargo run --release -p export -- train (or delete it to train with the default budget)";
+    let retrain = "retrain it: cargo run --release -p damper-inverse --bin train (or delete it to train with the default budget)";
     let text = std::fs::read_to_string(&path).with_context(|| {
         format!(
             "{} has no readable stamp {}; {retrain}",

@@ -1,6 +1,6 @@
-//! A protocol trained run by run (`export train --only-run K`, as the dask tasks of
-//! `python -m mrseat.table2_cluster` do) and merged by `export combine` gives what one
-//! `export train` of the whole protocol gives: the same kept models (bit for bit), stamps,
+//! A protocol trained run by run (`train --only-run K`, as the dask tasks of
+//! `python -m mrseat.table2_cluster` do) and merged by `train combine` gives what one
+//! `train` of the whole protocol gives: the same kept models (bit for bit), stamps,
 //! histories, predictions and runs, up to the wall times.
 
 use std::path::Path;
@@ -19,8 +19,8 @@ const BUDGET: [&str; 8] = [
     "all",
 ];
 
-fn export(args: &[&str], out: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_export"))
+fn train(args: &[&str], out: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_train"))
         .args(args)
         .arg("--out")
         .arg(out)
@@ -60,9 +60,8 @@ fn json(path: &Path) -> Value {
 fn runs_trained_apart_and_combined_equal_the_whole_protocol() {
     let dir = tempfile::tempdir().unwrap();
     let whole = dir.path().join("whole");
-    let mut train = vec!["train"];
-    train.extend(BUDGET);
-    ok(&export(&train, &whole));
+    let budget = BUDGET.to_vec();
+    ok(&train(&budget, &whole));
     let mut parts = Vec::new();
     // Out of order, one trainer per folder for the first run (as tasks return).
     for (trainer, k) in [
@@ -73,28 +72,28 @@ fn runs_trained_apart_and_combined_equal_the_whole_protocol() {
         ("icsa", "0"),
     ] {
         let part = dir.path().join(format!("{trainer}_{k}"));
-        let mut args = train.clone();
+        let mut args = budget.clone();
         args.extend(["--only-run", k]);
         *args.iter_mut().find(|a| **a == "all").unwrap() = trainer;
-        ok(&export(&args, &part));
+        ok(&train(&args, &part));
         parts.push(part);
     }
-    let mut part2 = train.clone();
+    let mut part2 = budget.clone();
     part2.extend(["--only-run", "2"]);
     *part2.iter_mut().find(|a| **a == "all").unwrap() = "hybrid";
     let p = dir.path().join("hybrid_2");
-    ok(&export(&part2, &p));
+    ok(&train(&part2, &p));
     parts.push(p);
     *part2.iter_mut().find(|a| **a == "hybrid").unwrap() = "csa";
     let p = dir.path().join("csa_2");
-    ok(&export(&part2, &p));
+    ok(&train(&part2, &p));
     parts.push(p);
 
     let merged = dir.path().join("merged");
     let mut combine = vec!["combine", "--wall-seconds", "12.5"];
     let names: Vec<String> = parts.iter().map(|p| p.display().to_string()).collect();
     combine.extend(names.iter().map(String::as_str));
-    ok(&export(&combine, &merged));
+    ok(&train(&combine, &merged));
 
     for stem in ["anfis", "csa_anfis", "icsa_anfis"] {
         for f in [
@@ -129,10 +128,10 @@ fn combine_refuses_mixed_plans_duplicates_and_whole_protocols() {
     let dir = tempfile::tempdir().unwrap();
     let run = |name: &str, extra: &[&str]| {
         let out = dir.path().join(name);
-        let mut args = vec!["train", "--trainer", "hybrid", "--population", "2"];
+        let mut args = vec!["--trainer", "hybrid", "--population", "2"];
         args.extend(["--iterations", "2", "--runs", "2"]);
         args.extend(extra);
-        ok(&export(&args, &out));
+        ok(&train(&args, &out));
         out.display().to_string()
     };
     let a = run("a", &["--only-run", "0"]);
@@ -147,11 +146,11 @@ fn combine_refuses_mixed_plans_duplicates_and_whole_protocols() {
     ] {
         let mut args = vec!["combine", "--wall-seconds", "1"];
         args.extend(parts.iter().map(String::as_str));
-        let o = export(&args, &out);
+        let o = train(&args, &out);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && err.contains(says), "{err}");
     }
-    let o = export(&["train", "--runs", "2", "--only-run", "2"], &out);
+    let o = train(&["--runs", "2", "--only-run", "2"], &out);
     assert!(String::from_utf8_lossy(&o.stderr).contains("the runs are 0..2"));
     assert!(!out.exists(), "nothing written on a refused command");
 }

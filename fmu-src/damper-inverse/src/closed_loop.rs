@@ -1,4 +1,4 @@
-//! `export closed-loop`: the inverse models on what the closed loop really asks.
+//! `train closed-loop`: the inverse models on what the closed loop really asks.
 //! The run table of an `adrc_exact` co-simulation gives, per communication step, the stroke, its
 //! velocity, the force the controller asked for and the current the exact inverse of the damper
 //! model commanded for it. Each model predicts that current from `(x(k), ẋ(k), F_demand(k), I(k−1))`
@@ -8,10 +8,10 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use damper_inverse::Baseline;
 use serde::Serialize;
 
-use crate::train::{TRAINERS, stem};
+use crate::Baseline;
+use crate::training::{TRAINERS, stem};
 
 /// The run-table columns read, by their names in the table's header.
 const COLUMNS: [&str; 5] = [
@@ -91,7 +91,7 @@ pub fn run(series: &Path, models: &Path, i_max: f64) -> Result<()> {
     }
     let baselines = t2["baselines"]
         .as_array()
-        .context("table2.json has no baselines (retrain with export train)")?;
+        .context("table2.json has no baselines (retrain with the `train` binary)")?;
     for b in baselines {
         let model: Baseline = serde_json::from_value(b["model"].clone())?;
         predictors.push((model.name().into(), Box::new(move |r| model.eval(r))));
@@ -145,11 +145,11 @@ pub fn run(series: &Path, models: &Path, i_max: f64) -> Result<()> {
     Ok(())
 }
 
-/// The training record's force range [N], as `export train` recorded it.
+/// The training record's force range [N], as `train` recorded it.
 fn training_force_range(t2: &serde_json::Value) -> Result<(f64, f64)> {
     let r = &t2["force_range"];
     match (r[0].as_f64(), r[1].as_f64()) {
         (Some(lo), Some(hi)) => Ok((lo, hi)),
-        _ => bail!("table2.json has no force_range (retrain with export train)"),
+        _ => bail!("table2.json has no force_range (retrain with the `train` binary)"),
     }
 }

@@ -1,5 +1,5 @@
-//! `export train` and `export table2`: the inverse damper models (docs/equations.md) and the
-//! Table 2 protocol. Each trainer's best run (lowest training RMSE of current) is kept as
+//! `train` and `train table2`: the inverse damper models (docs/equations.md) and the Table 2
+//! protocol. Each trainer's best run (lowest training RMSE of current) is kept as
 //! `<stem>.json` with its convergence history and predictions as CSV; all runs go to
 //! `<stem>_runs.csv`.
 
@@ -7,12 +7,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anfis::Trainer;
-use anyhow::{Context, Result};
-use damper_inverse::{
+use crate::{
     Budget, DataConfig, Prepared, Run, Scores, Summary, baseline_scores, prepare, prepare_noisy,
     summarize,
 };
+use anfis::Trainer;
+use anyhow::{Context, Result};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use mr_damper::DamperParams;
 use rayon::prelude::*;
@@ -74,7 +74,7 @@ impl Plan {
 struct Table2<'a> {
     plan: &'a Plan,
     data: DataConfig,
-    monotonicity: damper_inverse::Monotonicity,
+    monotonicity: crate::Monotonicity,
     summaries: Vec<Summary>,
     baselines: Vec<BaselineRow>,
     /// Smallest and largest force of the training record [N].
@@ -82,11 +82,11 @@ struct Table2<'a> {
     seconds: f64,
 }
 
-/// A baseline's Table 2 row (`damper_inverse::baselines`).
+/// A baseline's Table 2 row (`crate::baselines`).
 #[derive(Serialize)]
 struct BaselineRow {
     name: &'static str,
-    model: damper_inverse::Baseline,
+    model: crate::Baseline,
     scores: Scores,
 }
 
@@ -146,7 +146,7 @@ fn predictions_csv(model: &anfis::Anfis, p: &Prepared) -> Result<String> {
         ("validation3", &p.extra[1]),
     ];
     for (name, r) in records {
-        let (i, f) = damper_inverse::protocol::predict(model, r, &p.params)?;
+        let (i, f) = crate::protocol::predict(model, r, &p.params)?;
         for k in 0..r.t.len() {
             let set = match (name, k % 2) {
                 ("train_validation", 1) => "train",
@@ -199,7 +199,7 @@ fn best_index(train_rmse: impl IntoIterator<Item = f64>) -> usize {
     best.expect("at least one run").0
 }
 
-/// The files `export train` writes per trainer beside `<stem>_runs.{csv,json}`: the kept run's
+/// The files `train` writes per trainer beside `<stem>_runs.{csv,json}`: the kept run's
 /// model, its stamp, convergence history and predictions.
 fn kept_files(trainer: Trainer) -> [String; 4] {
     let s = stem(trainer);
@@ -238,7 +238,7 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
                 total,
                 format!("{} run {}/{}", stem(trainer), r + 1, plan.runs),
             ));
-            let (trained, record) = damper_inverse::run(
+            let (trained, record) = crate::run(
                 &prepared,
                 trainer,
                 r,
@@ -270,7 +270,7 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
         let (trained, runs): (Vec<_>, Vec<_>) = results.into_iter().unzip();
         let keep = best_index(trained.iter().map(|t| t.metadata.train_rmse));
         let mut best = trained.into_iter().nth(keep).expect("at least one run");
-        let s = damper_inverse::score(&best.model, &prepared)?;
+        let s = crate::score(&best.model, &prepared)?;
         for (n, v) in Scores::NAMES.iter().zip(s.values()) {
             best.metadata.metrics.insert(format!("rmse_{n}"), v);
         }
@@ -360,7 +360,7 @@ fn write_table(
     )
 }
 
-/// One run of a distributed protocol: the folder `export train --only-run K` wrote.
+/// One run of a distributed protocol: the folder `train --only-run K` wrote.
 struct Part {
     dir: PathBuf,
     plan: Plan,
@@ -402,8 +402,8 @@ impl Part {
     }
 }
 
-/// Merge the runs of one protocol trained apart (`export train --only-run K`, one folder each)
-/// into `out` as one `export train` of the whole protocol writes it: per trainer the kept run's
+/// Merge the runs of one protocol trained apart (`train --only-run K`, one folder each)
+/// into `out` as one `train` of the whole protocol writes it: per trainer the kept run's
 /// files, every run in `<stem>_runs.{csv,json}`, and `table2.json` with `seconds` as its time.
 /// The folders must share one plan (but for the run) and hold each run at most once; runs
 /// missing from them are missing from the summaries (their count says so).
@@ -487,52 +487,6 @@ pub fn combine(dirs: &[PathBuf], out: &Path, seconds: f64) -> Result<Vec<Summary
     let (data, prepared) = records(&plan)?;
     write_table(&plan, data, &prepared, summaries.clone(), seconds, out)?;
     Ok(summaries)
-}
-
-/// The resource files `names` from `models`, training every missing model with
-/// [`Plan::default_budget`] first; a model whose stamp says it was produced for other damper
-/// parameters, data or file format is refused (`stamp::check`).
-pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
-    let missing: Vec<Trainer> = TRAINERS
-        .into_iter()
-        .filter(|&t| {
-            let file = format!("{}.json", stem(t));
-            names.contains(&file.as_str()) && !models.join(&file).is_file()
-        })
-        .collect();
-    if !missing.is_empty() {
-        eprintln!(
-            "no trained {} in {}: training with the default budget (export train sets another)",
-            missing
-                .iter()
-                .map(|&t| stem(t))
-                .collect::<Vec<_>>()
-                .join(", "),
-            models.display()
-        );
-        execute(
-            &Plan {
-                trainers: missing,
-                ..Plan::default_budget()
-            },
-            models,
-        )?;
-    }
-    names
-        .iter()
-        .map(|n| {
-            let path = models.join(n);
-            if TRAINERS.iter().any(|&t| format!("{}.json", stem(t)) == *n) {
-                crate::stamp::check(&path)?;
-            }
-            let bytes =
-                std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
-            Ok(export::Entry {
-                path: (*n).to_owned(),
-                bytes,
-            })
-        })
-        .collect()
 }
 
 /// Seconds one paper-sized fitness evaluation takes here, measured.

@@ -1,0 +1,57 @@
+//! The packed resources of an FMU: the files its table names from `models/`, the trained inverse
+//! models among them checked against their stamps (and trained with the default budget first when
+//! missing).
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use damper_inverse::stamp;
+use damper_inverse::training::{Plan, TRAINERS, execute, stem};
+
+use anfis::Trainer;
+
+/// The resource files `names` from `models`, training every missing model with
+/// [`Plan::default_budget`] first; a model whose stamp says it was produced for other damper
+/// parameters, data or file format is refused (`stamp::check`).
+pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
+    let missing: Vec<Trainer> = TRAINERS
+        .into_iter()
+        .filter(|&t| {
+            let file = format!("{}.json", stem(t));
+            names.contains(&file.as_str()) && !models.join(&file).is_file()
+        })
+        .collect();
+    if !missing.is_empty() {
+        eprintln!(
+            "no trained {} in {}: training with the default budget (the `train` binary sets another)",
+            missing
+                .iter()
+                .map(|&t| stem(t))
+                .collect::<Vec<_>>()
+                .join(", "),
+            models.display()
+        );
+        execute(
+            &Plan {
+                trainers: missing,
+                ..Plan::default_budget()
+            },
+            models,
+        )?;
+    }
+    names
+        .iter()
+        .map(|n| {
+            let path = models.join(n);
+            if TRAINERS.iter().any(|&t| format!("{}.json", stem(t)) == *n) {
+                stamp::check(&path)?;
+            }
+            let bytes =
+                std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+            Ok(export::Entry {
+                path: (*n).to_owned(),
+                bytes,
+            })
+        })
+        .collect()
+}
