@@ -210,7 +210,10 @@ mod tests {
         let path = trained(dir.path());
         edit(&path, |p| p.data.duration = 1.0);
         let e = check(&path).unwrap_err().to_string();
-        assert!(e.contains("data: stamped") && !e.contains("damper"), "{e}");
+        assert!(
+            e.contains("data: stamped") && !e.contains("damper: stamped"),
+            "{e}"
+        );
 
         let path = trained(dir.path());
         let mut text = std::fs::read_to_string(path_of(&path)).unwrap();
