@@ -1,5 +1,6 @@
 """Progress of a long stage: a `tqdm` bar with the time left on a terminal; one line when the
-stage ends otherwise (CI logs stay readable)."""
+stage ends otherwise (CI logs stay readable). A stage whose runs differ in cost gives each run's
+expected work, so that the time left follows the work done rather than the count."""
 
 from __future__ import annotations
 
@@ -10,31 +11,85 @@ from typing import Self
 from tqdm import tqdm
 
 
-class Bar:
-    """``with Bar("sweep", total, "runs") as bar: … bar.update(n); bar.write(line)``."""
+def duration(seconds: float) -> str:
+    """``seconds`` as a person reads a time left: ``45 s``, ``12 min``, ``1 h 05 min``."""
+    s = round(seconds)
+    if s < 90:
+        return f"{s} s"
+    m = round(s / 60)
+    return f"{m} min" if m < 60 else f"{m // 60} h {m % 60:02d} min"
 
-    def __init__(self, stage: str, total: int, unit: str) -> None:
+
+class Bar:
+    """``with Bar("sweep", total, "runs") as bar: … bar.update(n); bar.write(line)``.
+
+    ``work``: the expected cost of each of the ``total`` items (any unit, e.g. seconds a run is
+    expected to take); each `update` then names the work it completes. The time left is the
+    elapsed time scaled by the work still to do over the work done."""
+
+    def __init__(
+        self, stage: str, total: int, unit: str, work: list[float] | None = None
+    ) -> None:
+        if work is not None and (len(work) != total or not all(w > 0 for w in work)):
+            raise ValueError(f"{stage}: work needs {total} positive costs, got {work}")
         self.stage, self.total, self.unit = stage, total, unit
+        self.work_total = float(sum(work)) if work is not None else float(total)
+        self.weighted = work is not None
         self.done = 0
+        self.work_done = 0.0
         self.terminal = sys.stderr.isatty()
         self._bar = None
 
     def __enter__(self) -> Self:
         self.start = time.perf_counter()
         if self.terminal:
-            self._bar = tqdm(total=self.total, desc=self.stage, unit=f" {self.unit}")
+            if self.weighted:
+                self._bar = tqdm(
+                    total=self.work_total,
+                    desc=self.stage,
+                    bar_format="{desc}: {percentage:3.0f}%|{bar}| {postfix} "
+                    "[{elapsed}<{remaining}]",
+                    smoothing=0,
+                )
+                self._bar.set_postfix_str(f"0/{self.total} {self.unit}")
+            else:
+                self._bar = tqdm(
+                    total=self.total, desc=self.stage, unit=f" {self.unit}"
+                )
         return self
 
-    def update(self, n: int = 1) -> None:
+    def update(self, n: int = 1, work: float | None = None) -> None:
+        """``n`` items ended; ``work``: their cost (required when the bar has ``work``)."""
+        if self.weighted and work is None:
+            raise ValueError(
+                f"{self.stage}: an update of a weighted bar names its work"
+            )
+        w = float(n) if work is None else float(work)
         self.done += n
+        self.work_done += w
         if self._bar is not None:
-            self._bar.update(n)
+            if self.weighted:
+                self._bar.set_postfix_str(
+                    f"{self.done}/{self.total} {self.unit}", refresh=False
+                )
+            self._bar.update(w)
+
+    def left(self) -> float | None:
+        """Seconds left by the work done so far (None before any)."""
+        if self.work_done <= 0.0:
+            return None
+        elapsed = time.perf_counter() - self.start
+        return elapsed * max(self.work_total - self.work_done, 0.0) / self.work_done
 
     def write(self, line: str) -> None:
+        """A line above the bar; without a terminal, with the count and the time left."""
         if self._bar is not None:
             self._bar.write(line)
-        else:
-            print(line, flush=True)
+            return
+        left = self.left()
+        if self.done and left is not None and self.done < self.total:
+            line += f"  [{self.done}/{self.total} {self.unit}, ~{duration(left)} left]"
+        print(line, flush=True)
 
     def __exit__(self, *exc) -> None:
         if self._bar is not None:

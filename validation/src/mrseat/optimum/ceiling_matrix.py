@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import bouc_wen_ref, metrics, scenarios
+from mrseat import bouc_wen_ref, metrics, progress, scenarios
 from mrseat.seat_model import SeatParams
 
 from . import baselines, ceiling
@@ -73,6 +73,13 @@ def plan(
         for h in horizons
     ]
     return out
+
+
+def expected_work(run: Run) -> float:
+    """A run's cost relative to the others, for the time left: about quadratic in the horizon
+    (a decision's Jacobian has a column per interval of a horizon that many intervals long;
+    measured on the 2-core machine: 45-100 s at H = 0.3 s, 280 s at 0.6 s, 480 s at 1 s)."""
+    return run.horizon**2
 
 
 def road_of(road: str, seed: int, optimum: Path, span: float) -> scenarios.Scenario:
@@ -169,8 +176,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         runs = plan(a.seed, a.full)
     a.out.mkdir(parents=True, exist_ok=True)
     records = {}
-    with jit_scratch(), ProcessPoolExecutor(a.jobs) as pool:
-        longest_first = sorted(runs, key=lambda r: -r.horizon)
+    longest_first = sorted(runs, key=lambda r: -r.horizon)
+    with (
+        jit_scratch(),
+        ProcessPoolExecutor(a.jobs) as pool,
+        progress.Bar(
+            "ceiling", len(runs), "runs", [expected_work(r) for r in longest_first]
+        ) as bar,
+    ):
         futures = {
             pool.submit(solve, r, a.dist, a.optimum, span, drop, jit): r
             for r in longest_first
@@ -182,9 +195,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         for future in as_completed(futures):
             r = future.result()
             records[r["name"]] = r
-            print(
-                f"ceiling {r['name']}: {r['fmu_replay']:.4f} m/s2 ({r['wall_s']:.0f} s)",
-                flush=True,
+            bar.update(work=expected_work(futures[future]))
+            bar.write(
+                f"ceiling {r['name']}: {r['fmu_replay']:.4f} m/s2 ({r['wall_s']:.0f} s)"
             )
         references_ = {road: f.result() for road, f in refs.items()}
     failures = []

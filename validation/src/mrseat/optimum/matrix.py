@@ -27,6 +27,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
+from mrseat import progress
 from mrseat.scenarios import SPEEDS
 
 from .windows import KEEP, WINDOW
@@ -210,15 +211,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         index.write_text(json.dumps(record, indent=1) + "\n")
 
     write_index()
-    with ThreadPoolExecutor(a.jobs) as pool:
+    with (
+        ThreadPoolExecutor(a.jobs) as pool,
+        progress.Bar("optimum", len(todo), "runs") as bar,
+    ):
         futures = [pool.submit(_solve, r, a.dist, a.out, size) for r in todo]
         for future in as_completed(futures):
             r = future.result()
             records[r["name"]] = r
             write_index()
-            print(
-                f"optimum {r['name']}: {r['status']} {r.get('error', '')}", flush=True
-            )
+            bar.update()
+            why = f" {r['error']}" if "error" in r else ""
+            bar.write(f"optimum {r['name']}: {r['status']}{why}")
     failed = [r for r in records.values() if r["status"] != "ok"]
     if failed:
         print(f"optimum: {len(failed)} of {len(records)} runs failed", file=sys.stderr)
