@@ -4,6 +4,7 @@
 //! `<stem>_runs.csv`.
 
 use std::fmt::Write as _;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -101,6 +102,59 @@ fn bar(total: u64, label: String) -> ProgressBar {
     );
     pb.set_prefix(label);
     pb
+}
+
+/// Without a terminal (a log), where the bars are hidden: a line per ended run with the count
+/// and the time left, estimated from the runs ended so far.
+struct RunLog {
+    total: usize,
+    done: std::sync::atomic::AtomicUsize,
+    start: Instant,
+    lines: bool,
+}
+
+impl RunLog {
+    fn new(total: usize) -> Self {
+        RunLog {
+            total,
+            done: 0.into(),
+            start: Instant::now(),
+            lines: !std::io::stderr().is_terminal(),
+        }
+    }
+
+    fn run_ended(&self, pb: &ProgressBar, result: &str, seconds: f64) {
+        let done = 1 + self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if !self.lines {
+            return;
+        }
+        let mut line = format!("{}: {result} in {seconds:.0} s", pb.prefix());
+        if done < self.total {
+            let elapsed = self.start.elapsed().as_secs_f64();
+            let left = elapsed * (self.total - done) as f64 / done as f64;
+            let _ = write!(
+                line,
+                "  [{done}/{} runs, ~{} left]",
+                self.total,
+                duration(left)
+            );
+        }
+        eprintln!("{line}");
+    }
+}
+
+/// Seconds as a person reads a time left: `45 s`, `12 min`, `1 h 05 min`.
+fn duration(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    if s < 90 {
+        return format!("{s} s");
+    }
+    let m = (s as f64 / 60.0).round() as u64;
+    if m < 60 {
+        format!("{m} min")
+    } else {
+        format!("{} h {:02} min", m / 60, m % 60)
+    }
 }
 
 fn runs_csv(runs: &[Run]) -> String {
@@ -228,6 +282,7 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
     let start = Instant::now();
     let (data, prepared) = records(plan)?;
     let mut summaries = Vec::new();
+    let log = RunLog::new(plan.trainers.len() * plan.runs);
     for &trainer in &plan.trainers {
         // The crow searches parallelise over the crows; the hybrid rule is sequential, so its
         // independent runs go in parallel instead. Each run is reproducible from its seed alone.
@@ -251,12 +306,14 @@ pub fn execute(plan: &Plan, out: &Path) -> Result<Vec<Summary>> {
                 },
             )
             .map_err(|e| anyhow::anyhow!("{} run {r}: {e}", stem(trainer)))?;
-            pb.finish_with_message(format!(
+            let result = format!(
                 "rmse {:.5} A (validation {:.5} A, force {:.3} N)",
                 record.scores.current_train,
                 record.scores.current_validation,
                 record.scores.force_train
-            ));
+            );
+            log.run_ended(&pb, &result, record.seconds);
+            pb.finish_with_message(result);
             Ok((trained, record))
         };
         let results: Vec<(anfis::Trained, Run)> = if trainer == Trainer::Hybrid {
@@ -533,4 +590,18 @@ pub fn table2_markdown(summaries: &[Summary]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::duration;
+
+    #[test]
+    fn a_time_left_reads_as_a_person_would() {
+        assert_eq!(duration(44.6), "45 s");
+        assert_eq!(duration(89.0), "89 s");
+        assert_eq!(duration(90.0), "2 min");
+        assert_eq!(duration(730.0), "12 min");
+        assert_eq!(duration(3900.0), "1 h 05 min");
+    }
 }
