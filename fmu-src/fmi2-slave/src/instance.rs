@@ -279,6 +279,7 @@ impl Instance {
 
     /// Make the Real outputs presentable: `-0` becomes `0`; then the first the model left NaN or
     /// infinite, as an error message.
+    #[inline]
     fn check_outputs(&mut self) -> Result<(), String> {
         let mut bad = None;
         for &vr in &self.real_outputs {
@@ -393,10 +394,16 @@ impl Instance {
 
     /// Recompute outputs when inputs changed since the last computation (direct feedthrough);
     /// `Ok(true)` when the model warned.
+    #[inline]
     fn refresh_outputs(&mut self) -> Result<bool, String> {
-        if !self.outputs_stale {
-            return Ok(false);
+        if self.outputs_stale {
+            self.refresh_stale_outputs()
+        } else {
+            Ok(false)
         }
+    }
+
+    fn refresh_stale_outputs(&mut self) -> Result<bool, String> {
         match self.phase {
             Phase::InitializationMode => self.configure(),
             Phase::StepComplete | Phase::StepFailed | Phase::Terminated => self.compute_outputs(),

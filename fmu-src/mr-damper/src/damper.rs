@@ -233,6 +233,7 @@ impl MrDamper {
 
     /// The current the coefficients see \[A\]: `i_cmd` clamped to `[0, i_max]`, or with
     /// `tau > 0` the lag state (clamped likewise, should `i_max` have been lowered).
+    #[inline]
     pub fn effective_current(&self, i_cmd: f64) -> f64 {
         if self.params.tau > 0.0 {
             self.params.clamp_current(self.state.i_eff)
@@ -326,6 +327,7 @@ impl MrDamper {
 
     /// The stroke acceleration \[m/s²\] assumed over the next step for a velocity sample `v`:
     /// `(v − v_prev)/h_prev` with [`InputMode::Extrapolate`] and a previous sample, else 0.
+    #[inline]
     fn input_acceleration(&self, v: f64) -> f64 {
         match (self.settings.input_mode, self.state.previous) {
             (InputMode::Extrapolate, Some(prev)) => (v - prev.v) / prev.h,
@@ -335,6 +337,7 @@ impl MrDamper {
 
     /// Stroke \[m\] and velocity \[m/s\] a time `s` into the next step, as [`MrDamper::step`]
     /// continues the samples `x`, `v` (call it before `step`).
+    #[inline]
     pub fn extrapolated_inputs(&self, x: f64, v: f64, s: f64) -> (f64, f64) {
         let a = self.input_acceleration(v);
         (x + s * (v + 0.5 * a * s), v + a * s)
