@@ -53,6 +53,30 @@ def test_time_left_follows_the_work_not_the_count(clock, capsys, monkeypatch):
     ]
 
 
+def test_on_workers_the_time_running_items_had_counts_as_done(
+    clock, capsys, monkeypatch
+):
+    # Two workers, four runs of 100 s: when the first ends the second has run as long, so
+    # 100 s are left (two more runs, one per worker), not the 300 s of the count alone.
+    monkeypatch.setattr(progress.sys.stderr, "isatty", lambda: False)
+    with progress.Bar("optimum", 4, "runs", workers=2) as bar:
+        clock.now += 100.0
+        bar.update(busy=100.0)
+        assert bar.left() == pytest.approx(100.0)
+        bar.write("optimum a: ok")
+        bar.update(busy=100.0)
+        assert bar.left() == pytest.approx(100.0)
+        clock.now += 100.0
+        bar.update(busy=100.0)
+        assert bar.left() == pytest.approx(0.0)
+        bar.update(busy=100.0)
+    lines = capsys.readouterr().out.splitlines()
+    assert lines == [
+        "optimum a: ok  [1/4 runs, ~2 min left]",
+        "optimum: 4 of 4 runs in 200.0 s",
+    ]
+
+
 def test_a_count_bar_without_a_terminal_prints_one_line(clock, capsys, monkeypatch):
     monkeypatch.setattr(progress.sys.stderr, "isatty", lambda: False)
     with progress.Bar("sweep", 10, "runs") as bar:
@@ -83,6 +107,13 @@ def test_misuse_is_refused():
         progress.Bar("x", 3, "runs", [1.0, 2.0])
     with pytest.raises(ValueError, match="positive costs"):
         progress.Bar("x", 2, "runs", [1.0, 0.0])
+    with pytest.raises(ValueError, match="workers must be"):
+        progress.Bar("x", 2, "runs", workers=0)
+    with (
+        progress.Bar("x", 2, "runs", workers=2) as bar,
+        pytest.raises(ValueError, match="names its seconds"),
+    ):
+        bar.update()
     with (
         progress.Bar("x", 2, "runs", [1.0, 1.0]) as bar,
         pytest.raises(ValueError, match="names its work"),

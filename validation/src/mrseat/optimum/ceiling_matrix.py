@@ -181,7 +181,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         jit_scratch(),
         ProcessPoolExecutor(a.jobs) as pool,
         progress.Bar(
-            "ceiling", len(runs), "runs", [expected_work(r) for r in longest_first]
+            "ceiling",
+            len(runs),
+            "runs",
+            [expected_work(r) for r in longest_first],
+            workers=min(a.jobs, len(runs)),
         ) as bar,
     ):
         futures = {
@@ -195,7 +199,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for future in as_completed(futures):
             r = future.result()
             records[r["name"]] = r
-            bar.update(work=expected_work(futures[future]))
+            bar.update(work=expected_work(futures[future]), busy=r["wall_s"])
             bar.write(
                 f"ceiling {r['name']}: {r['fmu_replay']:.4f} m/s2 ({r['wall_s']:.0f} s)"
             )

@@ -213,14 +213,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     write_index()
     with (
         ThreadPoolExecutor(a.jobs) as pool,
-        progress.Bar("optimum", len(todo), "runs") as bar,
+        progress.Bar(
+            "optimum", len(todo), "runs", workers=max(1, min(a.jobs, len(todo)))
+        ) as bar,
     ):
         futures = [pool.submit(_solve, r, a.dist, a.out, size) for r in todo]
         for future in as_completed(futures):
             r = future.result()
             records[r["name"]] = r
             write_index()
-            bar.update()
+            bar.update(busy=r["wall_s"])
             why = f" {r['error']}" if "error" in r else ""
             bar.write(f"optimum {r['name']}: {r['status']}{why}")
     failed = [r for r in records.values() if r["status"] != "ok"]
