@@ -230,7 +230,13 @@ def test_an_interrupted_matrix_keeps_the_finished_runs_and_names_the_rest(
     def solve(run, dist, out, size):
         if run.seed == 1:
             raise KeyboardInterrupt
-        return {"name": run.name, "road": run.road, "status": "ok", "summary": "x"}
+        return {
+            "name": run.name,
+            "road": run.road,
+            "status": "ok",
+            "summary": "x",
+            "wall_s": 1.0,
+        }
 
     monkeypatch.setattr(matrix, "_solve", solve)
     args = ["--out", str(tmp_path), "--roads", "v1_random", "--seeds", "0", "1"]
@@ -245,7 +251,13 @@ def test_only_keeps_runs_of_other_seeds(tmp_path, monkeypatch):
     from mrseat.optimum import matrix
 
     def solve(run, dist, out, size):
-        return {"name": run.name, "road": run.road, "status": "ok", "summary": "x"}
+        return {
+            "name": run.name,
+            "road": run.road,
+            "status": "ok",
+            "summary": "x",
+            "wall_s": 1.0,
+        }
 
     monkeypatch.setattr(matrix, "_solve", solve)
     args = ["--out", str(tmp_path), "--roads", "v1_random"]

@@ -105,6 +105,7 @@ def solve(
     run: Run, dist: Path, optimum: Path, span: float, drop: float, jit: bool
 ) -> dict:
     """One ceiling run: its currents' exact and FMU replays over ``[drop, span]``."""
+    start = time.perf_counter()
     road = road_of(run.road, run.seed, optimum, span).samples()
     n = round(span / ROAD_STEP)
     road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
@@ -131,6 +132,7 @@ def solve(
         "unconverged": result.unconverged,
         "audit": result.audit,
         "wall_s": result.wall_s,
+        "task_s": time.perf_counter() - start,  # with the road and the FMU replay
     }
 
 
@@ -199,7 +201,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         for future in as_completed(futures):
             r = future.result()
             records[r["name"]] = r
-            bar.update(work=expected_work(futures[future]), busy=r["wall_s"])
+            bar.update(work=expected_work(futures[future]), busy=r["task_s"])
             bar.write(
                 f"ceiling {r['name']}: {r['fmu_replay']:.4f} m/s2 ({r['wall_s']:.0f} s)"
             )
