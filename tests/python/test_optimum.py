@@ -222,6 +222,17 @@ def test_matrix_marks_a_failed_run_completes_the_others_and_the_report_says_so(
         matrix.main(args + ["--only", "v2_shock_s0"])  # not in this matrix
 
 
+def _solved(run) -> dict:
+    """What `matrix._solve` returns for a run that ended well (its stand-in in the tests)."""
+    return {
+        "name": run.name,
+        "road": run.road,
+        "status": "ok",
+        "summary": "x",
+        "wall_s": 1.0,
+    }
+
+
 def test_an_interrupted_matrix_keeps_the_finished_runs_and_names_the_rest(
     tmp_path, monkeypatch
 ):
@@ -230,13 +241,7 @@ def test_an_interrupted_matrix_keeps_the_finished_runs_and_names_the_rest(
     def solve(run, dist, out, size):
         if run.seed == 1:
             raise KeyboardInterrupt
-        return {
-            "name": run.name,
-            "road": run.road,
-            "status": "ok",
-            "summary": "x",
-            "wall_s": 1.0,
-        }
+        return _solved(run)
 
     monkeypatch.setattr(matrix, "_solve", solve)
     args = ["--out", str(tmp_path), "--roads", "v1_random", "--seeds", "0", "1"]
@@ -251,13 +256,7 @@ def test_only_keeps_runs_of_other_seeds(tmp_path, monkeypatch):
     from mrseat.optimum import matrix
 
     def solve(run, dist, out, size):
-        return {
-            "name": run.name,
-            "road": run.road,
-            "status": "ok",
-            "summary": "x",
-            "wall_s": 1.0,
-        }
+        return _solved(run)
 
     monkeypatch.setattr(matrix, "_solve", solve)
     args = ["--out", str(tmp_path), "--roads", "v1_random"]
