@@ -48,6 +48,8 @@ class Bar:
         self.work_total = float(sum(work)) if work is not None else float(total)
         self.weighted = work is not None
         self.workers = workers
+        # Our own time left in the bar's postfix: tqdm's follows the count or the work alone.
+        self.own_estimate = self.weighted or workers is not None
         self.done = 0
         self.work_done = 0.0
         self.busy_done = 0.0
@@ -57,8 +59,7 @@ class Bar:
     def __enter__(self) -> Self:
         self.start = time.perf_counter()
         if self.terminal:
-            if self.weighted or self.workers is not None:
-                # Our own time left in the postfix: tqdm's follows the count or the work alone.
+            if self.own_estimate:
                 self._bar = tqdm(
                     total=self.work_total,
                     desc=self.stage,
@@ -87,7 +88,7 @@ class Bar:
         self.work_done += w
         self.busy_done += busy or 0.0
         if self._bar is not None:
-            if self.weighted or self.workers is not None:
+            if self.own_estimate:
                 self._bar.set_postfix_str(self._status(), refresh=False)
             self._bar.update(w)
 
