@@ -394,6 +394,54 @@ def test_a_decision_reaches_the_cost_ipopt_finds_with_the_exact_hessian():
     assert ours <= best * 1.02, (ours, best)
 
 
+@pytest.mark.parametrize("wk", [False, True])
+def test_a_decisions_jacobian_is_the_ad_jacobian_of_its_residuals(wk):
+    """The chain rule over the holds against CasADi's forward AD of the residuals over every
+    current at once (the Jacobian it replaced), at a random state, road and plan; a hold's
+    residuals do not depend on later holds' currents."""
+    from mrseat.optimum import ceiling
+    from mrseat.optimum.model import Model
+
+    model = Model(SeatParams(), bouc_wen_ref.DamperParams(), wk=wk)
+    n, m = 7, 10
+    solver = ceiling.DecisionSolver(model, n, jit=False)
+    rng = np.random.default_rng(3)
+    s0 = 5.0 * rng.normal(size=model.n_x)
+    road = np.cumsum(rng.normal(size=n * m + 1))
+    u = rng.uniform(0.0, 3.0, n)
+    x = ca.MX.sym("u", n)
+    ad = ca.Function("ad", [x], [ca.jacobian(solver._residuals(s0, road, 0.1, x), x)])
+    expected = np.asarray(ad(u))
+    r, jac = solver._jacobian_at(s0, road, 0.1, u)
+    assert jac.shape == (n * m, n)
+    np.testing.assert_allclose(
+        jac, expected, rtol=0.0, atol=1e-12 * np.abs(expected).max()
+    )
+    np.testing.assert_array_equal(
+        r.ravel(), np.asarray(solver._residuals(s0, road, 0.1, u)).ravel()
+    )
+    for k in range(n):
+        assert not jac[k * m : (k + 1) * m, k + 1 :].any()
+        # Its own current moves every residual of the hold after its first sample.
+        assert jac[k * m + 1 : (k + 1) * m, k].all()
+
+
+def test_the_evaluator_gives_what_a_call_gives_and_refuses_sparse_outputs():
+    from mrseat.optimum import ceiling
+
+    x = ca.MX.sym("x", 3)
+    y = ca.MX.sym("y")
+    f = ca.Function("f", [x, y], [ca.densify(ca.vertcat(x * y, ca.sumsqr(x))), x @ x.T])
+    evaluate = ceiling.Evaluator(f)
+    a = np.array([1.0, -2.0, 0.5])
+    first, outer = evaluate(a, 3.0)
+    np.testing.assert_array_equal(first, np.asarray(f(a, 3.0)[0]))
+    np.testing.assert_array_equal(outer, np.outer(a, a))
+    assert evaluate(2.0 * a, 1.0)[0][3, 0] == 4.0 * 5.25  # the buffers take new values
+    with pytest.raises(ValueError, match="not dense"):
+        ceiling.Evaluator(ca.Function("g", [x], [ca.jacobian(x * x, x)]))
+
+
 def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_dir):
     """CI size: the optimum matrix's quick runs, then the ceiling's, with its checks."""
     from mrseat.optimum import ceiling_matrix, matrix

@@ -12,7 +12,8 @@ knows the whole road).
 
 The problem of one decision is small and solved 100 times per simulated second, so it is single
 shooting (the decision variables are the ``H/hold`` currents, ``0 ≤ I ≤ I_max``; the states
-follow by the model's RK4 at 0.5 ms), the damper's ``|·|`` smoothed at ``EPS`` (its force effect
+follow by the model's RK4 at 0.5 ms; the Jacobian by the chain rule over the holds, one hold
+compiled for every horizon), the damper's ``|·|`` smoothed at ``EPS`` (its force effect
 is below 0.05 %, `smoothing.py`; the applied currents are judged by the exact replay), solved by
 Levenberg–Marquardt with box QPs (`DecisionSolver`; the cost is a sum of squares) from the
 previous plan shifted by one interval. Every `AUDIT_EVERY`-th decision is
@@ -77,10 +78,79 @@ def box_qp(h: np.ndarray, g: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.n
         step = np.zeros_like(d)
         step[free] = -np.linalg.solve(h[np.ix_(free, free)], grad[free])
         new = np.clip(d + step, lo, hi)
-        if np.allclose(new, d, rtol=0.0, atol=1e-12 * (1.0 + np.abs(hi - lo).max())):
+        if np.max(np.abs(new - d)) <= 1e-12 * (1.0 + np.abs(hi - lo).max()):
             return new
         d = new
     return d
+
+
+class Evaluator:
+    """A CasADi function with dense outputs evaluated on numpy arrays in place (its buffer
+    interface), without the conversions of a call (a sixth of a decision's time, measured at H = 0.3 s)."""
+
+    def __init__(self, function: ca.Function) -> None:
+        self._buffer, self._eval = function.buffer()
+        self._args = [np.zeros(function.nnz_in(k)) for k in range(function.n_in())]
+        self._out = []
+        for k in range(function.n_out()):
+            sparsity = function.sparsity_out(k)
+            if not sparsity.is_dense():
+                raise ValueError(f"{function.name()}: output {k} is not dense")
+            rows, cols = (
+                sparsity.shape
+            )  # CasADi is column-major: the transpose in C order
+            self._out.append(np.zeros((cols, rows)))
+            self._buffer.set_res(k, memoryview(self._out[-1]))
+        for k, a in enumerate(self._args):
+            self._buffer.set_arg(k, memoryview(a))
+
+    def __call__(self, *args) -> list[np.ndarray]:
+        """The outputs (copies) at ``args`` (vectors or scalars, in the function's order)."""
+        for buffer, value in zip(self._args, args, strict=True):
+            buffer[:] = np.ravel(value)
+        self._eval()
+        return [out.T.copy() for out in self._out]
+
+
+_HOLDS: dict[tuple, tuple[ca.Function, ca.Function]] = {}
+
+
+def _hold_functions(model: Model, jit: bool) -> tuple[ca.Function, ca.Function]:
+    """One hold (`HOLD`, the road's ``m + 1`` samples, RK4 at 0.5 ms): ``(s, I, road, eps) ->
+    (s_end, r)``, ``r`` the ``m`` residuals (z̈_b, or a_w with W_k); and the same with
+    ``A = ∂s_end/∂s``, ``B = ∂s_end/∂I``, ``C = ∂r/∂s``, ``D = ∂r/∂I``. Independent of the
+    horizon, so one compilation serves every horizon."""
+    m = round(HOLD / ROAD_STEP)
+    step = model.road_step(SUBSTEPS, eps_symbolic=True)
+    s = ca.MX.sym("s", model.n_x)
+    i = ca.MX.sym("I")
+    road = ca.MX.sym("road", m + 1)
+    eps = ca.MX.sym("eps")
+    states, acc, a_w = step.mapaccum("steps", m)(
+        s, ca.repmat(i, 1, m), road[:m].T, road[1:].T, ca.repmat(eps, 1, m)
+    )
+    end = states[:, -1]
+    r = (a_w if model.wk else acc).T
+    opts = jit_options("-O3") if jit else {}
+    hold = ca.Function("hold", [s, i, road, eps], [end, r], opts)
+    # One forward sweep of the n_x + 1 directions for both outputs.
+    j = ca.jacobian(ca.vertcat(end, r), ca.vertcat(s, i))
+    n_x = model.n_x
+    hold_jacobian = ca.Function(
+        "hold_jacobian",
+        [s, i, road, eps],
+        [end, r, j[:n_x, :n_x], j[:n_x, n_x], j[n_x:, :n_x], j[n_x:, n_x]],
+        opts,
+    )
+    return hold, hold_jacobian
+
+
+def hold_functions(model: Model, jit: bool) -> tuple[ca.Function, ca.Function]:
+    """`_hold_functions`, compiled once per process (~3 s) for every horizon."""
+    key = (repr(model.seat), repr(model.damper), model.wk, jit)
+    if key not in _HOLDS:
+        _HOLDS[key] = _hold_functions(model, jit)
+    return _HOLDS[key]
 
 
 class DecisionSolver:
@@ -89,8 +159,9 @@ class DecisionSolver:
     currents, from the previous plan shifted by one hold (measured on 3 s of the 1 m/s road: a
     second start from no current, the better kept, doubles the cost and leaves the closed loop
     0.3 % worse — receding horizons are not monotone in the single decision). The residuals and
-    their Jacobian come from one compiled CasADi function; `audit` solves the same problem by
-    IPOPT (limited-memory Hessian), to measure what the faster solver leaves."""
+    their Jacobian come from a compiled CasADi function of one hold (`hold_functions`) over
+    the horizon's holds; `audit` solves the same problem by IPOPT (limited-memory Hessian), to
+    measure what the faster solver leaves."""
 
     MAX_ITERATIONS = 40
     # A solve stops when an accepted step lowers the cost by less than this (relative). Measured
@@ -100,32 +171,58 @@ class DecisionSolver:
 
     def __init__(self, model: Model, n: int, jit: bool = True) -> None:
         self.model, self.n = model, n
-        m = round(HOLD / ROAD_STEP)
-        step = model.road_step(SUBSTEPS, eps_symbolic=True)
+        self.m = round(HOLD / ROAD_STEP)
+        hold, hold_jacobian = hold_functions(model, jit)
         s0 = ca.MX.sym("s", model.n_x)
         u = ca.MX.sym("u", n)
-        road = ca.MX.sym("road", n * m + 1)
+        road = ca.MX.sym("road", n * self.m + 1)
         eps = ca.MX.sym("eps")
-        currents = ca.repmat(u.T, m, 1)  # each hold's current over its m road steps
-        _, acc, a_w = step.mapaccum("steps", n * m)(
+        # Hold k reads the road's samples k m … (k + 1) m: one column each.
+        windows = ca.horzcat(
+            *(road[k * self.m : (k + 1) * self.m + 1] for k in range(n))
+        )
+        _, r = hold.mapaccum("holds", n)(s0, u.T, windows, ca.repmat(eps, 1, n))
+        self._residuals = ca.Function(
+            "r", [s0, road, eps, u], [ca.reshape(r, n * self.m, 1)]
+        )
+        # The Jacobian by the chain rule over the holds, hold k with the sensitivity S of its
+        # start state to every current (zero for its own and the later ones):
+        # rows_k = C_k S + D_k e_kᵀ, S ← A_k S + B_k e_kᵀ. Block lower triangular, which
+        # forward AD over all currents at once would not exploit.
+        sens = ca.MX.sym("S", model.n_x, n)
+        one = ca.MX.sym("e", 1, n)  # e_kᵀ
+        s_k, u_k = ca.MX.sym("s_k", model.n_x), ca.MX.sym("u_k")
+        road_k = ca.MX.sym("road_k", self.m + 1)
+        end, r_k, a, b, c, d = hold_jacobian(s_k, u_k, road_k, eps)
+        chain = ca.Function(
+            "chain",
+            [s_k, sens, u_k, road_k, eps, one],
+            [end, a @ sens + b @ one, r_k, c @ sens + d @ one],
+        )
+        _, _, r, rows = chain.mapaccum("holds", n, 2)(
             s0,
-            ca.reshape(currents, 1, n * m),
-            road[: n * m].T,
-            road[1:].T,
-            ca.repmat(eps, 1, n * m),
+            ca.MX(model.n_x, n),
+            u.T,
+            windows,
+            ca.repmat(eps, 1, n),
+            ca.reshape(ca.MX.eye(n), 1, n * n),
         )
-        r = (a_w if model.wk else acc).T
-        opts = jit_options("-O2") if jit else {}
-        self._residuals = ca.Function("r", [s0, road, eps, u], [r], opts)
         self._jacobian = ca.Function(
-            "rj", [s0, road, eps, u], [r, ca.jacobian(r, u)], opts
+            "rj",
+            [s0, road, eps, u],
+            [
+                ca.reshape(r, n * self.m, 1),
+                ca.densify(ca.vertcat(*ca.horzsplit(rows, n))),
+            ],
         )
+        self._residuals_at = Evaluator(self._residuals)
+        self._jacobian_at = Evaluator(self._jacobian)
         self._audit = None
         self.i_max = model.damper.I_max
-        self.samples = n * m
+        self.samples = n * self.m
 
     def cost(self, s0: np.ndarray, road: np.ndarray, u: np.ndarray) -> float:
-        return self._mean_square(self._residuals(s0, road, EPS, u))
+        return self._mean_square(self._residuals_at(s0, road, EPS, u)[0])
 
     def _mean_square(self, residuals) -> float:
         """The cost of ``residuals``; inf where they overflow (a diverging start or trial step,
@@ -136,7 +233,7 @@ class DecisionSolver:
 
     def _lm(self, args, u: np.ndarray) -> tuple[np.ndarray, float, int, bool]:
         scale = 2.0 / self.samples
-        r, j = (np.asarray(x) for x in self._jacobian(*args, u))
+        r, j = self._jacobian_at(*args, u)
         r = r.ravel()
         cost = self._mean_square(r)
         if not (np.isfinite(cost) and np.all(np.isfinite(j))):
@@ -147,14 +244,14 @@ class DecisionSolver:
             h = scale * (j.T @ j)
             damped = h + mu * np.diag(np.diag(h) + 1e-12)
             d = box_qp(damped, g, -u, self.i_max - u)
-            new = self._mean_square(self._residuals(*args, u + d))
+            new = self._mean_square(self._residuals_at(*args, u + d)[0])
             if np.isfinite(new) and new < cost:
                 u, mu = u + d, mu * 0.3
                 done = cost - new < self.TOLERANCE * cost
                 cost = new
                 if done:
                     return u, cost, it, True
-                r, j = (np.asarray(x) for x in self._jacobian(*args, u))
+                r, j = self._jacobian_at(*args, u)
                 r = r.ravel()
             else:
                 mu *= 10.0
@@ -204,18 +301,6 @@ class DecisionSolver:
         return float(res["f"])
 
 
-_SOLVERS: dict[tuple, DecisionSolver] = {}
-
-
-def decision_solver(model: Model, n: int, jit: bool) -> DecisionSolver:
-    """The compiled solver of ``n`` holds on ``model``, compiled once per process (compiling
-    takes ~20 s; the runs of one horizon on other roads and previews share it)."""
-    key = (repr(model.seat), repr(model.damper), model.wk, n, jit)
-    if key not in _SOLVERS:
-        _SOLVERS[key] = DecisionSolver(model, n, jit)
-    return _SOLVERS[key]
-
-
 def solve_causal(
     seat,
     damper,
@@ -240,7 +325,7 @@ def solve_causal(
     n = round(horizon / HOLD)
     if n < 1 or abs(n * HOLD - horizon) > 1e-9:
         raise ValueError(f"horizon {horizon} s is not a whole number of holds")
-    solver = decision_solver(model, n, jit)
+    solver = DecisionSolver(model, n, jit)
     ahead = round(preview / ROAD_STEP)
     state = exact.model.initial_state()
     plan = np.full(n, guess_current)

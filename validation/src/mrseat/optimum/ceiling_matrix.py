@@ -76,10 +76,12 @@ def plan(
 
 
 def expected_work(run: Run) -> float:
-    """A run's cost relative to the others, for the time left: about quadratic in the horizon
-    (a decision's Jacobian has a column per interval of a horizon that many intervals long;
-    measured on the 2-core machine: 45-100 s at H = 0.3 s, 280 s at 0.6 s, 480 s at 1 s)."""
-    return run.horizon**2
+    """A run's cost relative to the others, for the time left: a fixed part per decision (the
+    plant's replay, the box QPs) and a part growing with the horizon (its holds, their
+    Jacobian's chain, the Gauss–Newton matrix; fewer iterations per decision at long horizons).
+    Fitted on 1.5 s of the 1 m/s road on the 2-core machine: 2.4, 3.3 and 6.9 s at H = 0.3,
+    0.6 and 1 s."""
+    return 0.5 + run.horizon**3
 
 
 def road_of(road: str, seed: int, optimum: Path, span: float) -> scenarios.Scenario:
