@@ -153,6 +153,24 @@ def test_a_narrower_stage_that_does_not_converge_keeps_the_last_converged_one(
     assert window.cost == pytest.approx(wide.windows[0].cost, rel=1e-12)
 
 
+def test_the_cli_leaves_no_compiler_file_in_its_working_directory(
+    tmp_path, monkeypatch, dist_dir
+):
+    """Compiled (as in the main job): CasADi writes a copy of each NLP's C source into the
+    working directory, which the CLI keeps in a scratch directory; ``--out`` relative to the
+    caller's."""
+    monkeypatch.chdir(tmp_path)
+    args = ["--speed", "1", "--seed", "1", "--duration", "0.3", "--out", "opt"]
+    args += ["--drop", "0", "--window", "0.3", "--keep", "0.3", "--hold", "0.02"]
+    args += ["--eps", "1", "--dist", str(dist_dir)]
+    assert cli.main(args) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["opt"]
+    assert sorted(p.name for p in (tmp_path / "opt").iterdir()) == [
+        "currents.csv",
+        "summary.json",
+    ]
+
+
 def test_cli_writes_the_schedule_and_the_metrics(
     tmp_path, dist_dir, controller_fmu_path
 ):

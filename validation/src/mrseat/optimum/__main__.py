@@ -15,6 +15,7 @@ when the optimum is above the best constant current or any controller strategy.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import time
@@ -26,7 +27,7 @@ import numpy as np
 from mrseat import bouc_wen_ref, metrics, scenarios
 from mrseat.seat_model import SeatParams
 
-from . import baselines, smoothing
+from . import baselines, jit, smoothing
 from .model import MM, ROAD_STEP
 from .nlp import EPS_CONTINUATION, OptimumError, Settings
 from .windows import KEEP, WINDOW, solve_span
@@ -111,15 +112,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         road, args.duration, args.dist, args.drop, key
     )
     try:
-        span = solve_span(
-            SeatParams(),
-            damper,
-            road_mm,
-            settings,
-            args.window,
-            args.keep,
-            guess_current=i_best,  # the first guess: the best constant current
-        )
+        # In a scratch directory, removed with the compiler's files: CasADi also leaves a copy
+        # of each compiled NLP's C source (10-15 MB) in the working directory.
+        with jit.scratch() as scratch, contextlib.chdir(scratch):
+            span = solve_span(
+                SeatParams(),
+                damper,
+                road_mm,
+                settings,
+                args.window,
+                args.keep,
+                guess_current=i_best,  # the first guess: the best constant current
+            )
     except OptimumError as e:
         print(f"optimum: solve failed: {e}", file=sys.stderr)
         return 1

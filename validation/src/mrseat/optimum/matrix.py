@@ -127,7 +127,6 @@ def _solve(run: Run, dist: Path, out: Path, size: Size) -> dict:
     ]
     start = time.perf_counter()
     with open(folder / "log.txt", "w", encoding="utf-8") as log:
-        # In the run's folder: the NLP compiler's scratch files land there.
         code = subprocess.run(
             cmd, check=False, cwd=folder, stdout=log, stderr=subprocess.STDOUT
         ).returncode
