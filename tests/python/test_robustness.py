@@ -12,6 +12,7 @@ from mrseat import catalogue, sweep
 from mrseat.interface import CONTROLLER_DESCRIPTION, CONTROLLER_STRATEGIES, METRICS
 from mrseat.report import build, names
 from mrseat.scenarios import (
+    PASSIVE_CURRENTS,
     ROBUST_TINY,
     Scenario,
     ScenarioError,
@@ -39,8 +40,10 @@ def test_the_matrix_covers_every_case_strategy_and_noise_setting():
     ]
     full = robustness_matrix(strategies, noise=noise)
     cases = 3 * 3 * 4  # masses × classes × speeds
-    per_case = 2 * len(strategies) + 7  # strategies × noise off/on, currents 0-3 A
+    # strategies × noise off/on, the Table 4 passive sweep's currents (0-3 A by 0.25 A)
+    per_case = 2 * len(strategies) + 13
     assert len(full) == cases * per_case
+    assert {s.current for s in full if s.current is not None} == set(PASSIVE_CURRENTS)
     assert len({s.name for s in full}) == len(full)
     sweep.check_unique(full)
     assert {s.seat["m_b"] for s in full} == {55.0, 80.0, 110.0}

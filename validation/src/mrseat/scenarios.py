@@ -591,7 +591,7 @@ def robustness_matrix(
     masses: Sequence[float] = ROBUST_MASSES,
     classes: Sequence[str] = ROBUST_CLASSES,
     speeds: Sequence[float] = ROBUST_SPEEDS,
-    currents: Sequence[float] = QUICK_CURRENTS,
+    currents: Sequence[float] = PASSIVE_CURRENTS,
     seeds: Sequence[int] = ROBUST["seeds"],
     noise: Sequence[Variant] = (Variant(),),
     **common: object,

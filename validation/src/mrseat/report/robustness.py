@@ -75,8 +75,19 @@ def setup(doc: Doc, inp: Inputs) -> None:
         "FMU's defaults (the tuned preset, tuned on 80 kg, class D), with ideal sensing "
         "and noise-free signals, and with the FMU's other sensor settings fed the "
         "master's noisy signals; against each case's best constant current of the "
-        f"passive sweep (`{sw.directory}`)."
+        f"passive sweep (`{sw.directory}`: {_grid(sw)})."
     )
+
+
+def _grid(sw: Sweep) -> str:
+    """The constant currents of the passive sweep, as a grid when they are one."""
+    currents = sorted(
+        {s.current for s in sw.scenarios.values() if s.current is not None}
+    )
+    steps = np.diff(currents)
+    if len(currents) > 2 and np.allclose(steps, steps[0]):
+        return f"{currents[0]:g} … {currents[-1]:g} A by {steps[0]:g} A"
+    return ", ".join(f"{i:g}" for i in currents) + " A"
 
 
 def table(doc: Doc, inp: Inputs) -> None:
