@@ -494,6 +494,42 @@ def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_d
             assert run["fmu_replay"] >= road["optimum"]
 
 
+def test_the_ceiling_of_a_robustness_case(tmp_path, dist_dir):
+    """CI size: the ceiling on the light driver's case of the robustness matrix (its road and
+    plant), beside that case's best constant current, both through the FMU."""
+    from mrseat.optimum import ceiling_case
+
+    case = ceiling_case.case_scenario(55.0, "D", 0.5, 0, 1.5, 0.5)
+    matrix = scenarios.robustness_matrix(
+        ["mpc"],
+        masses=(55.0,),
+        classes=("D",),
+        speeds=(0.5,),
+        duration=1.5,
+        drop_first=0.5,
+    )
+    assert {s.road for s in matrix} == {case.road}
+    assert case.seat_params.m_b == 55.0
+    out = tmp_path / "case.json"
+    args = ["--mass", "55", "--road-class", "D", "--speed", "0.5", "--duration", "1.5"]
+    args += ["--drop", "0.5", "--horizon", "0.1", "--no-jit", "--dist", str(dist_dir)]
+    assert ceiling_case.main([*args, "--out", str(out)]) == 0
+    r = json.loads(out.read_text())
+    assert r["case"]["name"] == "m55_D_v0.5_s0"
+    best = r["best_constant"]
+    assert 0.0 <= best["current"] <= 3.0
+    assert best["rms_driver_acc"] <= r["grid_best_constant"]["rms_driver_acc"]
+    ceiling_rms = r["ceiling"]["fmu_replay"]
+    assert ceiling_rms == pytest.approx(r["ceiling"]["exact_replay"], rel=0.01)
+    assert r["ratio_to_best_constant"] == ceiling_rms / best["rms_driver_acc"]
+    # The case's plant is the light driver's, not Table 3's.
+    light, table3 = (
+        baselines.fmu_metrics(case.samples(), 1.5, dist_dir, 0.5, 2.0, seat)
+        for seat in (case.seat_params, None)
+    )
+    assert light["rms_driver_acc"] != table3["rms_driver_acc"]
+
+
 def test_the_ceiling_runs_on_the_optimums_road(tmp_path):
     """The ceiling reads the optimum run's road from its summary: on a shock road the bump is
     where the optimum's dropped time centred it (full size: 11 s, 3 s dropped, bump at 7 s)."""

@@ -14,6 +14,7 @@ import numpy as np
 from scipy import optimize
 
 from mrseat import catalogue, cosim, fmu_slaves, interface, native, scenarios
+from mrseat.seat_model import SeatParams
 
 REFINE_XATOL = 0.005  # A, tolerance of the best constant current's refinement
 
@@ -24,11 +25,17 @@ def fmu_metrics(
     dist: Path,
     drop_first: float,
     current: float | Sequence[float],
+    seat_params: SeatParams | None = None,
 ) -> dict[str, object]:
-    """`cosim.run_metrics` of a constant current or one current per communication step."""
+    """`cosim.run_metrics` of a constant current or one current per communication step
+    (on Table 3's plant unless ``seat_params``)."""
     image = fmu_slaves.load_fmu(dist / interface.DAMPER_FILE)
     result = cosim.simulate(
-        road, duration, fmu_slaves.FmuDamper(image), current=current
+        road,
+        duration,
+        fmu_slaves.FmuDamper(image),
+        current=current,
+        seat_params=seat_params,
     )
     return result.evaluate(drop_first)
 
@@ -86,6 +93,7 @@ def best_constant(
     drop_first: float,
     key: str,
     currents: Sequence[float] = scenarios.PASSIVE_CURRENTS,
+    seat_params: SeatParams | None = None,
 ) -> tuple[list[dict[str, float]], float, dict[str, object]]:
     """The sweep ``[{current, key}]``, the best current (refined between the sweep's
     neighbours of the best grid point) and its metrics."""
@@ -93,7 +101,9 @@ def best_constant(
 
     def cost(i: float) -> float:
         if i not in cache:
-            cache[i] = fmu_metrics(road, duration, dist, drop_first, float(i))
+            cache[i] = fmu_metrics(
+                road, duration, dist, drop_first, float(i), seat_params
+            )
         return float(cache[i][key])
 
     sweep = [{"current": float(i), key: cost(float(i))} for i in currents]
