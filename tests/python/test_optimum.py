@@ -3,13 +3,23 @@ over 20 ms, the NLP not compiled. The optimum must not lose to the best constant
 skyhook on the same window, and its current schedule replayed through the FMUs must give the
 cost the NLP claims within 1 %."""
 
+import dataclasses
 import json
 from concurrent.futures import ProcessPoolExecutor
 
 import casadi as ca
 import numpy as np
 import pytest
-from mrseat import bouc_wen_ref, catalogue, fmu_slaves, interface, roads, scenarios
+from mrseat import (
+    bouc_wen_ref,
+    catalogue,
+    cosim,
+    fmu_slaves,
+    interface,
+    native,
+    roads,
+    scenarios,
+)
 from mrseat.optimum import __main__ as cli
 from mrseat.optimum import baselines, jit, smoothing
 from mrseat.optimum.model import MM, ROAD_STEP
@@ -438,6 +448,16 @@ def test_a_decisions_jacobian_is_the_ad_jacobian_of_its_residuals(wk):
     np.testing.assert_array_equal(
         r.ravel(), np.asarray(solver._residuals(s0, road, 0.1, u)).ravel()
     )
+    # The residuals in time order: the model's road steps one after the other, each hold's
+    # current over its m steps.
+    step = model.road_step(ceiling.SUBSTEPS, eps_symbolic=True)
+    _, acc, a_w = step.mapaccum("steps", n * m)(
+        s0, np.repeat(u, m)[None, :], road[None, :-1], road[None, 1:], 0.1
+    )
+    plain = np.asarray(a_w if wk else acc).ravel()
+    np.testing.assert_allclose(
+        r.ravel(), plain, rtol=1e-12, atol=1e-12 * np.abs(plain).max()
+    )
     for k in range(n):
         assert not jac[k * m : (k + 1) * m, k + 1 :].any()
         # Its own current moves every residual of the hold after its first sample.
@@ -449,13 +469,19 @@ def test_the_evaluator_gives_what_a_call_gives_and_refuses_sparse_outputs():
 
     x = ca.MX.sym("x", 3)
     y = ca.MX.sym("y")
-    f = ca.Function("f", [x, y], [ca.densify(ca.vertcat(x * y, ca.sumsqr(x))), x @ x.T])
+    f = ca.Function(
+        "f",
+        [x, y],
+        [ca.densify(ca.vertcat(x * y, ca.sumsqr(x))), ca.horzcat(x, 2.0 * x + y)],
+    )
     evaluate = ceiling.Evaluator(f)
     a = np.array([1.0, -2.0, 0.5])
-    first, outer = evaluate(a, 3.0)
+    first, wide = evaluate(a, 3.0)
     np.testing.assert_array_equal(first, np.asarray(f(a, 3.0)[0]))
-    np.testing.assert_array_equal(outer, np.outer(a, a))
+    np.testing.assert_array_equal(wide, np.column_stack([a, 2.0 * a + 3.0]))
     assert evaluate(2.0 * a, 1.0)[0][3, 0] == 4.0 * 5.25  # the buffers take new values
+    with pytest.raises(ValueError, match="inputs are vectors"):
+        evaluate(np.ones((3, 1)), 1.0)
     with pytest.raises(ValueError, match="not dense"):
         ceiling.Evaluator(ca.Function("g", [x], [ca.jacobian(x * x, x)]))
 
@@ -518,10 +544,19 @@ def test_the_ceiling_of_a_robustness_case(tmp_path, dist_dir):
     assert r["case"]["name"] == "m55_D_v0.5_s0"
     best = r["best_constant"]
     assert 0.0 <= best["current"] <= 3.0
-    assert best["rms_driver_acc"] <= r["grid_best_constant"]["rms_driver_acc"]
+    # The reference the matrix judges by: that case's constant current, as the sweep runs it.
+    damper, controller = fmu_slaves.find_fmus(dist_dir)
+    (run,) = native.run_chunk(
+        [dataclasses.replace(case, name="best", current=best["current"])],
+        damper,
+        controller,
+        threads=0,
+    )
+    assert run.status == "ok", run.error
+    at_best = cosim.run_metrics(run.table, case.step, case.drop_first, True)
+    assert at_best["rms_driver_acc"] == pytest.approx(best["rms_driver_acc"], rel=1e-6)
     ceiling_rms = r["ceiling"]["fmu_replay"]
     assert ceiling_rms == pytest.approx(r["ceiling"]["exact_replay"], rel=0.01)
-    assert r["ratio_to_best_constant"] == ceiling_rms / best["rms_driver_acc"]
     # The case's plant is the light driver's, not Table 3's.
     light, table3 = (
         baselines.fmu_metrics(case.samples(), 1.5, dist_dir, 0.5, 2.0, seat)

@@ -89,6 +89,7 @@ class Evaluator:
     interface), without the conversions of a call (a sixth of a decision's time, measured at H = 0.3 s)."""
 
     def __init__(self, function: ca.Function) -> None:
+        self._name = function.name()
         self._buffer, self._eval = function.buffer()
         self._args = [np.zeros(function.nnz_in(k)) for k in range(function.n_in())]
         self._out = []
@@ -107,8 +108,13 @@ class Evaluator:
     def __call__(self, *args) -> list[np.ndarray]:
         """The outputs (copies) at ``args`` (vectors or scalars, in the function's order)."""
         for buffer, value in zip(self._args, args, strict=True):
-            buffer[:] = np.ravel(value)
+            value = np.asarray(value, dtype=float)
+            if value.ndim > 1:
+                raise ValueError(f"{self._name}: inputs are vectors, got {value.shape}")
+            buffer[:] = value.ravel()
         self._eval()
+        if self._buffer.ret() != 0:
+            raise RuntimeError(f"{self._name}: the evaluation failed")
         return [out.T.copy() for out in self._out]
 
 
@@ -146,7 +152,9 @@ def _hold_functions(model: Model, jit: bool) -> tuple[ca.Function, ca.Function]:
 
 
 def hold_functions(model: Model, jit: bool) -> tuple[ca.Function, ca.Function]:
-    """`_hold_functions`, compiled once per process (~3 s) for every horizon."""
+    """`_hold_functions`, compiled once per process (~3 s) for every horizon. The cache
+    outlives a `jit.scratch` block in which it compiled: compile inside one that ends with
+    the process (the ceiling's workers, the CLIs)."""
     key = (repr(model.seat), repr(model.damper), model.wk, jit)
     if key not in _HOLDS:
         _HOLDS[key] = _hold_functions(model, jit)

@@ -17,13 +17,10 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-import numpy as np
+from mrseat import scenarios
 
-from mrseat import bouc_wen_ref, metrics, scenarios
-
-from . import baselines, ceiling
-from .ceiling_matrix import HORIZON, REPLAY_TOLERANCE
-from .model import MM, ROAD_STEP
+from . import baselines, jit
+from .ceiling_matrix import HORIZON, REPLAY_TOLERANCE, replayed
 
 KEY = "rms_driver_acc"
 
@@ -64,31 +61,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     case = case_scenario(a.mass, a.road_class, a.speed, a.seed, a.duration, a.drop)
     seat = case.seat_params
     road = case.samples()
-    n = round(case.duration / ROAD_STEP)
-    road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
-    result = ceiling.solve_causal(
-        seat,
-        bouc_wen_ref.DamperParams(),
-        road_mm,
-        a.horizon,
-        0.0,
-        guess_current=2.7,
-        jit=not a.no_jit,
-        log=lambda line: print(line, flush=True),
-    )
-    drop = round(case.drop_first / ROAD_STEP)
-    exact = metrics.rms(result.acc_exact[drop:])
-    m = round(result.hold / ROAD_STEP)
-    fmu = float(
-        baselines.fmu_metrics(
+    # The compiler's files go to a scratch directory, removed after the solve.
+    with jit.scratch():
+        result, exact, fmu = replayed(
             road,
             case.duration,
-            a.dist,
             case.drop_first,
-            np.repeat(result.currents, m).tolist(),
+            a.horizon,
+            0.0,
+            a.dist,
+            not a.no_jit,
             seat,
-        )[KEY]
-    )
+            log=lambda line: print(line, flush=True),
+        )
     sweep, i_best, best = baselines.best_constant(
         road, case.duration, a.dist, case.drop_first, KEY, seat_params=seat
     )

@@ -103,32 +103,51 @@ def _rms_after(signal: np.ndarray, drop: float) -> float:
     return metrics.rms(signal[round(drop / ROAD_STEP) :])
 
 
+def replayed(
+    road,
+    span: float,
+    drop: float,
+    horizon: float,
+    preview: float,
+    dist: Path,
+    jit: bool,
+    seat: SeatParams | None = None,
+    log=lambda _: None,
+) -> tuple[ceiling.CausalResult, float, float]:
+    """The ceiling on ``road`` (`interface.RoadSamples`) over ``[0, span]`` s on ``seat``
+    (Table 3's plant unless given): its result and the rms driver acceleration over
+    ``[drop, span]`` of its currents' exact and `MRDamper.fmu` replays."""
+    seat = SeatParams() if seat is None else seat
+    n = round(span / ROAD_STEP)
+    road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
+    result = ceiling.solve_causal(
+        seat,
+        bouc_wen_ref.DamperParams(),
+        road_mm,
+        horizon,
+        preview,
+        guess_current=2.7,
+        jit=jit,
+        log=log,
+    )
+    m = round(result.hold / ROAD_STEP)
+    fmu = baselines.fmu_metrics(
+        road, span, dist, drop, np.repeat(result.currents, m).tolist(), seat
+    )
+    return result, _rms_after(result.acc_exact, drop), float(fmu["rms_driver_acc"])
+
+
 def solve(
     run: Run, dist: Path, optimum: Path, span: float, drop: float, jit: bool
 ) -> dict:
     """One ceiling run: its currents' exact and FMU replays over ``[drop, span]``."""
     start = time.perf_counter()
     road = road_of(run.road, run.seed, optimum, span).samples()
-    n = round(span / ROAD_STEP)
-    road_mm = MM * road.at(np.arange(n + 1) * ROAD_STEP)
-    result = ceiling.solve_causal(
-        SeatParams(),
-        bouc_wen_ref.DamperParams(),
-        road_mm,
-        run.horizon,
-        run.preview,
-        guess_current=2.7,
-        jit=jit,
-        log=lambda _: None,
-    )
-    m = round(result.hold / ROAD_STEP)
-    fmu = baselines.fmu_metrics(
-        road, span, dist, drop, np.repeat(result.currents, m).tolist()
-    )
+    result, exact, fmu = replayed(road, span, drop, run.horizon, run.preview, dist, jit)
     return asdict(run) | {
         "name": run.name,
-        "exact_replay": _rms_after(result.acc_exact, drop),
-        "fmu_replay": float(fmu["rms_driver_acc"]),
+        "exact_replay": exact,
+        "fmu_replay": fmu,
         "solves": result.solves,
         "iterations": result.iterations,
         "unconverged": result.unconverged,

@@ -80,7 +80,8 @@ def setup(doc: Doc, inp: Inputs) -> None:
 
 
 def _grid(sw: Sweep) -> str:
-    """The constant currents of the passive sweep, as a grid when they are one."""
+    """The constant currents of the robustness sweep's constant-current runs, as a grid when
+    they are one."""
     currents = sorted(
         {s.current for s in sw.scenarios.values() if s.current is not None}
     )
