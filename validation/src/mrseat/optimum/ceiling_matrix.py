@@ -75,13 +75,16 @@ def plan(
     return out
 
 
+# A run's seconds by its horizon in the main job's ceiling (fresh clone, 2-core machine, two
+# workers): the IPOPT audits, hundreds of L-BFGS iterations each, grow fastest with the horizon.
+MEASURED_S = ((0.3, 25.0), (0.6, 158.0), (1.0, 207.0))
+
+
 def expected_work(run: Run) -> float:
-    """A run's cost relative to the others, for the time left: a fixed part per decision (the
-    plant's replay, the box QPs) and a part growing with the horizon (its holds, their
-    Jacobian's chain, the Gauss–Newton matrix; fewer iterations per decision at long horizons).
-    Fitted on 1.5 s of the 1 m/s road on the 2-core machine: 2.4, 3.3 and 6.9 s at H = 0.3,
-    0.6 and 1 s."""
-    return 0.5 + run.horizon**3
+    """A run's cost relative to the others, for the time left: `MEASURED_S` interpolated in
+    the horizon (held beyond its ends)."""
+    h, seconds = zip(*MEASURED_S, strict=True)
+    return float(np.interp(run.horizon, h, seconds))
 
 
 def road_of(road: str, seed: int, optimum: Path, span: float) -> scenarios.Scenario:
