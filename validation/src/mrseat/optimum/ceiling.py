@@ -86,7 +86,8 @@ def box_qp(h: np.ndarray, g: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.n
 
 class Evaluator:
     """A CasADi function with dense outputs evaluated on numpy arrays in place (its buffer
-    interface), without the conversions of a call (a sixth of a decision's time, measured at H = 0.3 s)."""
+    interface), without the conversions of a call (a sixth of a decision's time, measured at
+    H = 0.3 s)."""
 
     def __init__(self, function: ca.Function) -> None:
         self._name = function.name()
@@ -97,9 +98,8 @@ class Evaluator:
             sparsity = function.sparsity_out(k)
             if not sparsity.is_dense():
                 raise ValueError(f"{function.name()}: output {k} is not dense")
-            rows, cols = (
-                sparsity.shape
-            )  # CasADi is column-major: the transpose in C order
+            # CasADi is column-major: its output is the transpose of a C-order array.
+            rows, cols = sparsity.shape
             self._out.append(np.zeros((cols, rows)))
             self._buffer.set_res(k, memoryview(self._out[-1]))
         for k, a in enumerate(self._args):
