@@ -183,17 +183,24 @@ fn main() {
         !chosen.is_empty(),
         "--strategy {only:?} is not a strategy with a law (try sh_add, mpc, ...)"
     );
-    for strategy in chosen {
-        let model = strategy.uses_anfis().then(|| model.clone());
-        let label = strategy.item().name;
-        // Interleaved, so that a change of machine speed hits both alike.
-        let (mut d, mut f, mut worst) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
-        for _ in 0..budget.reps {
-            d = d.min(direct(strategy, model.clone(), &samples));
+    // Interleaved: each repetition runs every strategy once, direct then through the ABI, so that
+    // a slow spell of the machine (seconds long on a shared VM) costs one repetition of several
+    // strategies, not every repetition of one.
+    let models: Vec<Option<anfis::Anfis>> = chosen
+        .iter()
+        .map(|s| s.uses_anfis().then(|| model.clone()))
+        .collect();
+    let mut best = vec![(f64::INFINITY, f64::INFINITY, f64::INFINITY); chosen.len()];
+    for _ in 0..budget.reps {
+        for ((&strategy, model), (d, f, worst)) in chosen.iter().zip(&models).zip(&mut best) {
+            *d = d.min(direct(strategy, model.clone(), &samples));
             let (mean, largest) = through_fmi(&import, strategy, &samples);
-            f = f.min(mean);
-            worst = worst.min(largest);
+            *f = f.min(mean);
+            *worst = worst.min(largest);
         }
+    }
+    for (strategy, (d, f, worst)) in chosen.iter().zip(best) {
+        let label = strategy.item().name;
         println!(
             "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns (largest step {:7.1} µs)   ratio {:.2}   glue {:6.1} ns = floor {:+6.1} ns",
             worst / 1e3,

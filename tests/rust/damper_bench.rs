@@ -1,8 +1,10 @@
 //! Benchmark: ns per communication step of the damper at h = 1 ms on the paper's 15 mm / 2 Hz test
 //! at 1.5 A, through the native FMI ABI of MRDamper.fmu (the `fmi` importer) beside the same model
-//! stepped directly in Rust, in the same run, and the glue (ABI step − direct step) beside the floor:
-//! the same calls on a slave that only moves values (`tests/floor-fmu`, `glue.rs`). Targets: ABI
-//! step within 10 % of the direct step.
+//! stepped directly in Rust, in the same run. The direct path does the model work of the FMU's
+//! step (the step, then its outputs at the step's end: the force at the inputs as continued over
+//! the step, the effective current), so that the glue (ABI step − direct step) is what the ABI
+//! adds; it is printed beside the floor, the same calls on a slave that only moves values
+//! (`tests/floor-fmu`, `glue.rs`). Target: ABI step within 10 % of the direct step.
 //!
 //! `cargo run --release -p integration-tests --example damper_bench [-- --quick]` (after packing the
 //! FMUs; `--quick` only checks that it runs).
@@ -35,8 +37,9 @@ fn direct(steps: usize) -> f64 {
     let mut sum = 0.0;
     for k in 0..steps {
         let (x, v) = excitation(k);
+        let (x_end, v_end) = d.extrapolated_inputs(x, v, H);
         d.step(black_box(x), black_box(v), CURRENT, H).unwrap();
-        sum += d.force(x, v, CURRENT);
+        sum += d.force(x_end, v_end, CURRENT) + d.effective_current(CURRENT);
     }
     black_box(sum);
     start.elapsed().as_nanos() as f64 / steps as f64
@@ -103,7 +106,7 @@ fn main() {
     let values = [0.01, 0.05];
     let ours = glue::calls(&import, &set_current, &inputs, &values, &force, H, budget);
     let low = glue::calls(&floor, &set_current, &inputs, &values, &force, H, budget);
-    println!("direct Rust (step + force):                        {d:8.1} ns/step");
+    println!("direct Rust (step + outputs at its end):           {d:8.1} ns/step");
     println!("through FMI ABI (SetReal + DoStep + GetReal):      {f:8.1} ns/step");
     println!("  of which SetReal + GetReal alone (no step):      {g:8.1} ns/step");
     println!(
