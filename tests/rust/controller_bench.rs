@@ -4,8 +4,10 @@
 //! (ABI step − direct step) beside the floor: the same calls on a slave that only moves values
 //! (`tests/floor-fmu`, `glue.rs`). The measurements are those of the seat on a class-D road at
 //! 1 m/s (`seat_cab`'s plant and road, a 1500 N s/m damper): realistic motion for the laws that
-//! iterate (the MPC). Targets: glue within 100 ns of the floor; the MPC's step through the ABI at
-//! most 20 µs on average and 200 µs at worst (the largest single step is printed).
+//! iterate (the MPC). Direct and ABI steps are timed in paired chunks (`glue::paired`): the figures
+//! are medians over the chunks, and the mean through the ABI. Targets: glue within 100 ns of the
+//! floor; the MPC's step through the ABI at most 20 µs on average and 200 µs at worst (the largest
+//! single step is printed).
 //!
 //! `cargo run --release -p integration-tests --example controller_abi_bench [-- --quick]
 //! [--strategy NAME]` (after packing the FMUs; `--quick` only checks that it runs, `--strategy`
@@ -14,7 +16,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
 use integration_tests::glue;
 use seat_controller::{Choice, ControllerParams, Measurements, Preset, SeatController, Strategy};
@@ -56,12 +58,14 @@ fn road_samples(steps: usize) -> Vec<[f64; 5]> {
     out
 }
 
-fn direct(strategy: Strategy, model: Option<anfis::Anfis>, samples: &[[f64; 5]]) -> f64 {
-    let p = ControllerParams::with(Preset::Tuned, strategy);
-    let mut c = SeatController::new(p, model).unwrap();
-    let start = Instant::now();
+fn controller(strategy: Strategy, model: Option<anfis::Anfis>) -> SeatController {
+    SeatController::new(ControllerParams::with(Preset::Tuned, strategy), model).unwrap()
+}
+
+/// The controller alone over the samples `r`.
+fn direct(c: &mut SeatController, samples: &[[f64; 5]], r: std::ops::Range<usize>) {
     let mut sum = 0.0;
-    for m in samples {
+    for m in &samples[r] {
         let m = Measurements {
             seat_displacement: m[0],
             seat_velocity: m[1],
@@ -73,7 +77,6 @@ fn direct(strategy: Strategy, model: Option<anfis::Anfis>, samples: &[[f64; 5]])
         sum += c.step(black_box(&m), H).unwrap().current;
     }
     black_box(sum);
-    start.elapsed().as_nanos() as f64 / samples.len() as f64
 }
 
 /// An initialised SeatController instance running `strategy`.
@@ -96,41 +99,39 @@ fn instance(
     c
 }
 
-/// Mean ns per step through the ABI, and the largest single step from a second run of the same
-/// samples that times every step (apart, so that the mean does not carry two clock reads per step
-/// that the direct loop does not make: about 65 ns on the 2-core machine).
+/// The samples `r` through the ABI of `c`, whose inputs and output are `vrs` (5 + `current`).
 fn through_fmi(
-    import: &fmi::fmi2::import::Fmi2Import,
-    strategy: Strategy,
+    c: &mut InstanceCS,
+    vrs: &[u32; 6],
     samples: &[[f64; 5]],
-) -> (f64, f64) {
-    let md = import.model_description();
-    let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
-    let inputs: Vec<u32> = INPUTS.iter().map(|n| vr(n)).collect();
-    let current = [vr("current")];
+    r: std::ops::Range<usize>,
+) {
     let mut out = [0.0];
     let mut sum = 0.0;
-    let mut c = instance(import, strategy);
-    let start = Instant::now();
-    for (k, m) in samples.iter().enumerate() {
-        c.set_real(&inputs, black_box(m)).unwrap();
-        c.get_real(&current, &mut out).unwrap();
+    for k in r {
+        c.set_real(&vrs[..5], black_box(&samples[k])).unwrap();
+        c.get_real(&vrs[5..], &mut out).unwrap();
         c.do_step(k as f64 * H, H, true).unwrap();
-        sum += out[0];
-    }
-    let mean = start.elapsed().as_nanos() as f64 / samples.len() as f64;
-    let mut c = instance(import, strategy);
-    let mut largest = 0.0f64;
-    for (k, m) in samples.iter().enumerate() {
-        let t = Instant::now();
-        c.set_real(&inputs, black_box(m)).unwrap();
-        c.get_real(&current, &mut out).unwrap();
-        c.do_step(k as f64 * H, H, true).unwrap();
-        largest = largest.max(t.elapsed().as_nanos() as f64);
         sum += out[0];
     }
     black_box(sum);
-    (mean, largest)
+}
+
+/// The largest single step through the ABI over the samples, each step timed (apart from the
+/// paired loops, which must not carry two clock reads per step that the direct loop does not make:
+/// about 65 ns on the 2-core machine).
+fn largest_step(c: &mut InstanceCS, vrs: &[u32; 6], samples: &[[f64; 5]]) -> f64 {
+    let mut out = [0.0];
+    let mut largest = 0.0f64;
+    for (k, m) in samples.iter().enumerate() {
+        let t = Instant::now();
+        c.set_real(&vrs[..5], black_box(m)).unwrap();
+        c.get_real(&vrs[5..], &mut out).unwrap();
+        c.do_step(k as f64 * H, H, true).unwrap();
+        largest = largest.max(t.elapsed().as_nanos() as f64);
+    }
+    black_box(out);
+    largest
 }
 
 fn main() {
@@ -149,7 +150,7 @@ fn main() {
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let budget = glue::Budget::from_args(FULL);
     println!(
-        "controller step at h = 1 ms, {} steps, best of {} interleaved; load average {}",
+        "controller step at h = 1 ms, {} steps, {} repetitions; load average {}",
         budget.steps,
         budget.reps,
         load.trim()
@@ -183,30 +184,48 @@ fn main() {
         !chosen.is_empty(),
         "--strategy {only:?} is not a strategy with a law (try sh_add, mpc, ...)"
     );
-    // Interleaved: each repetition runs every strategy once, direct then through the ABI, so that
-    // a slow spell of the machine (seconds long on a shared VM) costs one repetition of several
-    // strategies, not every repetition of one.
+    let vrs: [u32; 6] = [
+        inputs[0], inputs[1], inputs[2], inputs[3], inputs[4], current[0],
+    ];
+    // Each repetition runs every strategy once (direct and through the ABI in paired chunks, then a
+    // pass for the largest step), so that a slow spell of the machine costs one repetition of
+    // several strategies, not every repetition of one.
     let models: Vec<Option<anfis::Anfis>> = chosen
         .iter()
         .map(|s| s.uses_anfis().then(|| model.clone()))
         .collect();
-    let mut best = vec![(f64::INFINITY, f64::INFINITY, f64::INFINITY); chosen.len()];
+    let mut timings = vec![(glue::Paired::default(), f64::INFINITY); chosen.len()];
     for _ in 0..budget.reps {
-        for ((&strategy, model), (d, f, worst)) in chosen.iter().zip(&models).zip(&mut best) {
-            *d = d.min(direct(strategy, model.clone(), &samples));
-            let (mean, largest) = through_fmi(&import, strategy, &samples);
-            *f = f.min(mean);
-            *worst = worst.min(largest);
+        for ((&strategy, model), (pairs, worst)) in chosen.iter().zip(&models).zip(&mut timings) {
+            let mut c = controller(strategy, model.clone());
+            let mut inst = instance(&import, strategy);
+            pairs.append(glue::paired(
+                samples.len(),
+                |r| direct(&mut c, &samples, r),
+                |r| through_fmi(&mut inst, &vrs, &samples, r),
+            ));
+            *worst = worst.min(largest_step(
+                &mut instance(&import, strategy),
+                &vrs,
+                &samples,
+            ));
         }
     }
-    for (strategy, (d, f, worst)) in chosen.iter().zip(best) {
+    println!(
+        "(medians over {} paired chunks of {} steps per strategy; largest step: the least over the repetitions)",
+        timings[0].0.chunks(),
+        glue::CHUNK
+    );
+    for (strategy, (pairs, worst)) in chosen.iter().zip(timings) {
         let label = strategy.item().name;
+        let (d, f) = pairs.medians();
+        let mean = pairs.b.iter().sum::<f64>() / pairs.chunks() as f64;
+        let [_, ratio, _] = pairs.ratio();
+        let [lo, glue, hi] = pairs.difference();
         println!(
-            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns (largest step {:7.1} µs)   ratio {:.2}   glue {:6.1} ns = floor {:+6.1} ns",
+            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns (mean {mean:8.1}, largest step {:7.1} µs)   ratio {ratio:.2}   glue {glue:6.1} ns (quartiles {lo:6.1} .. {hi:6.1}) = floor {:+6.1} ns",
             worst / 1e3,
-            f / d,
-            f - d,
-            f - d - low.total()
+            glue - low.total()
         );
     }
 }

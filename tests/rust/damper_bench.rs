@@ -10,9 +10,8 @@
 //! FMUs; `--quick` only checks that it runs).
 
 use std::hint::black_box;
-use std::time::Instant;
 
-use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
 use integration_tests::glue;
 use mr_damper::{DamperParams, MrDamper, SolverSettings};
@@ -30,47 +29,46 @@ fn excitation(k: usize) -> (f64, f64) {
     (0.015 * (w * t).sin(), 0.015 * w * (w * t).cos())
 }
 
-fn direct(steps: usize) -> f64 {
-    let mut d = MrDamper::new(DamperParams::PAPER, SolverSettings::default()).unwrap();
-    d.initialize(0.0, CURRENT);
-    let start = Instant::now();
+/// The model alone: the work of the FMU's step over the steps `r`.
+fn direct(d: &mut MrDamper, r: std::ops::Range<usize>) {
     let mut sum = 0.0;
-    for k in 0..steps {
+    for k in r {
         let (x, v) = excitation(k);
         let (x_end, v_end) = d.extrapolated_inputs(x, v, H);
         d.step(black_box(x), black_box(v), CURRENT, H).unwrap();
         sum += d.force(x_end, v_end, CURRENT) + d.effective_current(CURRENT);
     }
     black_box(sum);
-    start.elapsed().as_nanos() as f64 / steps as f64
 }
 
-/// Time per step through the ABI; with `step = false` only the SetReal/GetReal exchange (glue alone).
-fn through_fmi(import: &fmi::fmi2::import::Fmi2Import, step: bool, steps: usize) -> f64 {
+/// An initialised MRDamper instance at `CURRENT`, and the value references of stroke, stroke
+/// velocity and force.
+fn instance(import: &fmi::fmi2::import::Fmi2Import) -> (InstanceCS, [u32; 3]) {
     let md = import.model_description();
     let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
-    let inputs = [vr("stroke"), vr("stroke_velocity"), vr("current")];
-    let force = [vr("force")];
     let mut inst = import.instantiate_cs("bench", false, false).unwrap();
     inst.setup_experiment(None, 0.0, None).unwrap();
     Common::enter_initialization_mode(&mut inst).unwrap();
-    inst.set_real(&inputs[2..], &[CURRENT]).unwrap();
+    inst.set_real(&[vr("current")], &[CURRENT]).unwrap();
     Common::exit_initialization_mode(&mut inst).unwrap();
+    (inst, [vr("stroke"), vr("stroke_velocity"), vr("force")])
+}
+
+/// The steps `r` through the ABI; with `step = false` only the SetReal/GetReal exchange.
+fn through_fmi(inst: &mut InstanceCS, vrs: [u32; 3], step: bool, r: std::ops::Range<usize>) {
     let mut out = [0.0];
     let mut sum = 0.0;
-    let start = Instant::now();
-    for k in 0..steps {
+    for k in r {
         let (x, v) = excitation(k);
-        inst.set_real(&inputs[..2], &[black_box(x), black_box(v)])
+        inst.set_real(&vrs[..2], &[black_box(x), black_box(v)])
             .unwrap();
         if step {
             inst.do_step(k as f64 * H, H, true).unwrap();
         }
-        inst.get_real(&force, &mut out).unwrap();
+        inst.get_real(&vrs[2..], &mut out).unwrap();
         sum += out[0];
     }
     black_box(sum);
-    start.elapsed().as_nanos() as f64 / steps as f64
 }
 
 fn main() {
@@ -79,9 +77,10 @@ fn main() {
     let floor = glue::floor("MRDamper");
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let budget = glue::Budget::from_args(FULL);
+    let steps = budget.steps * budget.reps;
     println!(
-        "damper step, h = 1 ms, paper test at {CURRENT} A, {} steps, best of {} interleaved",
-        budget.steps, budget.reps
+        "damper step, h = 1 ms, paper test at {CURRENT} A, {steps} steps in paired chunks of {}",
+        glue::CHUNK
     );
     println!(
         "machine: {} cores, load average {}",
@@ -90,34 +89,41 @@ fn main() {
             .unwrap_or(0),
         load.trim()
     );
-    // Interleaved, so that a change of machine speed hits both alike.
-    let (mut d, mut f, mut g) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
-    for _ in 0..budget.reps {
-        d = d.min(direct(budget.steps));
-        f = f.min(through_fmi(&import, true, budget.steps));
-        g = g.min(through_fmi(&import, false, budget.steps));
-    }
+    let mut d = MrDamper::new(DamperParams::PAPER, SolverSettings::default()).unwrap();
+    d.initialize(0.0, CURRENT);
+    let (mut inst, vrs) = instance(&import);
+    let step = glue::paired(
+        steps,
+        |r| direct(&mut d, r),
+        |r| through_fmi(&mut inst, vrs, true, r),
+    );
+    let (mut alone, vrs) = instance(&import);
+    let exchange = glue::best(budget.reps, budget.steps, |n| {
+        through_fmi(&mut alone, vrs, false, 0..n)
+    });
     let md = import.model_description();
     let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
     let (inputs, force) = ([vr("stroke"), vr("stroke_velocity")], [vr("force")]);
-    let set_current = |inst: &mut fmi::fmi2::instance::InstanceCS| {
+    let set_current = |inst: &mut InstanceCS| {
         inst.set_real(&[vr("current")], &[CURRENT]).unwrap();
     };
     let values = [0.01, 0.05];
     let ours = glue::calls(&import, &set_current, &inputs, &values, &force, H, budget);
     let low = glue::calls(&floor, &set_current, &inputs, &values, &force, H, budget);
+    let (d, f) = step.medians();
+    let [glue_lo, glue, glue_hi] = step.difference();
+    let [r_lo, r, r_hi] = step.ratio();
+    println!("(medians over {} chunks)", step.chunks());
     println!("direct Rust (step + outputs at its end):           {d:8.1} ns/step");
     println!("through FMI ABI (SetReal + DoStep + GetReal):      {f:8.1} ns/step");
-    println!("  of which SetReal + GetReal alone (no step):      {g:8.1} ns/step");
+    println!("  of which SetReal + GetReal alone (no step, best): {exchange:8.1} ns/step");
     println!(
-        "glue (ABI - direct) {:.1} ns beside the floor's SetReal + DoStep + GetReal {:.1} ns",
-        f - d,
+        "glue (ABI - direct, paired) {glue:.1} ns (quartiles {glue_lo:.1} .. {glue_hi:.1}) beside the floor's SetReal + DoStep + GetReal {:.1} ns",
         low.total()
     );
     glue::print_calls(&ours, &low, 2, 1);
     println!(
-        "ratio FMI / direct: {:.3}  (glue overhead {:+.1} %; target <= +10 %)",
-        f / d,
-        100.0 * (f / d - 1.0)
+        "ratio FMI / direct (paired): {r:.3}, quartiles {r_lo:.3} .. {r_hi:.3}  (glue overhead {:+.1} %; target <= +10 %)",
+        100.0 * (r - 1.0)
     );
 }

@@ -1,9 +1,10 @@
 //! The floor of the glue benchmarks: `tests/floor-fmu` (a slave that only moves values) packed with a
 //! real FMU's modelDescription.xml, and per-call timings of the calls a master makes each step, on
-//! our FMU and on the floor in the same run.
+//! our FMU and on the floor in the same run; and paired timing of two loops over the same steps.
 
 use std::hint::black_box;
 use std::io::{Cursor, Read, Write};
+use std::ops::Range;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -166,4 +167,79 @@ pub fn print_calls(ours: &Calls, floor: &Calls, n_in: usize, n_out: usize) {
         "  fmi2DoStep (ours: with the model) {:9.1} {:9.1}",
         ours.step, floor.step
     );
+}
+
+/// Chunk length of [`paired`]: ~0.5 ms of damper steps, short beside the machine's slow spells and
+/// long beside the two clock reads per chunk.
+pub const CHUNK: usize = 1000;
+
+/// Per-chunk ns/step of two loops `a` and `b` over the same steps, timed in turn one chunk at a
+/// time (the order alternating from chunk to chunk), so that a change of machine speed — seconds
+/// long on a shared VM, where best-of-N over whole loops moved the damper's ratio by ±7 % from run
+/// to run — hits both of a pair alike.
+#[derive(Clone, Debug, Default)]
+pub struct Paired {
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+}
+
+/// Runs `a` and `b` over `0..steps` in chunks of [`CHUNK`] (each closure keeps its own state).
+pub fn paired(
+    steps: usize,
+    mut a: impl FnMut(Range<usize>),
+    mut b: impl FnMut(Range<usize>),
+) -> Paired {
+    let mut out = Paired::default();
+    let timed = |f: &mut dyn FnMut(Range<usize>), r: Range<usize>| {
+        let n = r.len() as f64;
+        let start = Instant::now();
+        f(r);
+        start.elapsed().as_nanos() as f64 / n
+    };
+    for (i, start) in (0..steps).step_by(CHUNK).enumerate() {
+        let r = start..(start + CHUNK).min(steps);
+        if i % 2 == 0 {
+            out.a.push(timed(&mut a, r.clone()));
+            out.b.push(timed(&mut b, r));
+        } else {
+            out.b.push(timed(&mut b, r.clone()));
+            out.a.push(timed(&mut a, r));
+        }
+    }
+    out
+}
+
+/// The `q`-quantile (0 ≤ q ≤ 1, nearest rank) of `x`.
+fn quantile(mut x: Vec<f64>, q: f64) -> f64 {
+    assert!(!x.is_empty(), "no chunk was timed");
+    x.sort_by(f64::total_cmp);
+    x[((x.len() - 1) as f64 * q).round() as usize]
+}
+
+impl Paired {
+    pub fn append(&mut self, mut other: Paired) {
+        self.a.append(&mut other.a);
+        self.b.append(&mut other.b);
+    }
+
+    pub fn chunks(&self) -> usize {
+        self.a.len()
+    }
+
+    /// Median ns/step of `a` and of `b`.
+    pub fn medians(&self) -> (f64, f64) {
+        (quantile(self.a.clone(), 0.5), quantile(self.b.clone(), 0.5))
+    }
+
+    /// Quartiles (first, median, third) over the chunks of `b / a`.
+    pub fn ratio(&self) -> [f64; 3] {
+        let r: Vec<f64> = self.a.iter().zip(&self.b).map(|(a, b)| b / a).collect();
+        [0.25, 0.5, 0.75].map(|q| quantile(r.clone(), q))
+    }
+
+    /// Quartiles over the chunks of `b − a` [ns/step].
+    pub fn difference(&self) -> [f64; 3] {
+        let d: Vec<f64> = self.a.iter().zip(&self.b).map(|(a, b)| b - a).collect();
+        [0.25, 0.5, 0.75].map(|q| quantile(d.clone(), q))
+    }
 }
