@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import mrseat
 import pytest
@@ -114,9 +115,38 @@ def test_sweep_through_a_scheduler_and_two_workers(
     printed = capsys.readouterr().out
     assert code == 0, printed
     assert "3 ok, 0 failed, 0 skipped" in printed
-    # The workers ran the copies shipped to them, not the client's files.
-    shipped = sorted(p.name for p in (run / "tmp").glob("mrseat-file-*/*.fmu"))
+    # The workers ran the copies shipped to them, not the client's files, from their own
+    # directories (which dask removes with them): no FMU and no binary extracted from one in
+    # the temporary directory.
+    shipped = sorted(p.name for p in run.glob("dask-scratch-space/*/file-*/*.fmu"))
     assert shipped == ["MRDamper.fmu", "SeatController.fmu"]
+    left = [p for p in (run / "tmp").rglob("*") if p.suffix in (".fmu", ".so")]
+    assert not left
+
+
+def test_files_shipped_to_a_worker_go_with_it(tmp_path, monkeypatch):
+    """A shipped file is written into the worker's own directory, and is gone when the worker
+    is; before, every build left its copies in the system's temporary directory for good."""
+    from distributed import LocalCluster
+
+    monkeypatch.setenv("TMPDIR", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    shipped = mrseat_cluster.ShippedFile("probe.bin", b"\x00" * 1000)
+    with (
+        LocalCluster(
+            n_workers=1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            local_directory=str(tmp_path / "workers"),
+        ) as local,
+        Client(local) as client,
+    ):
+        copy = Path(client.submit(shipped.local_path).result())
+        assert copy.read_bytes() == shipped.data
+        assert (tmp_path / "workers") in copy.parents
+    assert not copy.exists()
+    assert not list((tmp_path / "tmp").iterdir())
 
 
 def test_a_worker_at_another_version_stops_the_sweep(cluster, monkeypatch):

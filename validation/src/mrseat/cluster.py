@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import hashlib
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import mrseat
+from mrseat import scratch
 
 
 @dataclass(frozen=True)
@@ -27,10 +27,11 @@ class ShippedFile:
         return cls(path.name, path.read_bytes())
 
     def local_path(self, executable: bool = False) -> Path:
-        """The file in this process's file system: written once per content into the
-        temporary directory, then reused (``executable``: with its execute bits set)."""
+        """The file in this process's file system: written once per content into its
+        scratch directory (`mrseat.scratch`), then reused (``executable``: with its execute
+        bits set)."""
         digest = hashlib.sha256(self.data).hexdigest()[:16]
-        path = Path(tempfile.gettempdir(), f"mrseat-file-{digest}", self.name)
+        path = scratch.directory() / f"file-{digest}" / self.name
         if not path.is_file():
             path.parent.mkdir(exist_ok=True)
             partial = path.with_suffix(f".{os.getpid()}.part")

@@ -6,7 +6,6 @@ the communication step and the FMU's last log messages.
 
 from __future__ import annotations
 
-import atexit
 import contextlib
 import ctypes
 import shutil
@@ -33,6 +32,7 @@ from fmpy.fmi2 import (
 )
 from fmpy.logging import addLoggerProxy
 
+from . import scratch
 from .interface import CONTROLLER_FILE, DAMPER_FILE
 
 BUILD_HINT = "build it with `cargo run --release -p export`"
@@ -115,12 +115,11 @@ class FmuImage:
 _IMAGES: dict[tuple[str, int, int], FmuImage] = {}
 _IMAGES_LOCK = threading.Lock()
 _LOAD_LOCK = threading.Lock()  # FMU2Slave() changes the working directory while loading
-_EXTRACT_ROOT: list[str] = []
 
 
 def load_fmu(path: str | Path) -> FmuImage:
     """The FMU at ``path``, extracted on first use in this process (again if the file
-    changed) and removed at exit. A missing file raises `MissingFmuError`, an unreadable
+    changed) into its scratch directory (`mrseat.scratch`). A missing file raises `MissingFmuError`, an unreadable
     one `FmuLoadError`, both naming the file."""
     path = Path(path).resolve()
     try:
@@ -139,10 +138,7 @@ def load_fmu(path: str | Path) -> FmuImage:
 
 
 def _extract(path: Path) -> FmuImage:
-    if not _EXTRACT_ROOT:
-        _EXTRACT_ROOT.append(tempfile.mkdtemp(prefix="mrseat-fmus-"))
-        atexit.register(shutil.rmtree, _EXTRACT_ROOT[0], True)
-    target = tempfile.mkdtemp(prefix=path.stem + "-", dir=_EXTRACT_ROOT[0])
+    target = tempfile.mkdtemp(prefix=path.stem + "-", dir=scratch.directory())
     try:
         unzipdir = fmpy.extract(str(path), unzipdir=target)
         md = fmpy.read_model_description(unzipdir)
