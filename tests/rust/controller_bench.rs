@@ -194,7 +194,10 @@ fn main() {
         .iter()
         .map(|s| s.uses_anfis().then(|| model.clone()))
         .collect();
-    let mut timings = vec![(glue::Paired::default(), f64::INFINITY); chosen.len()];
+    // Per strategy: the paired chunks, and the least and the most over the repetitions of a
+    // repetition's largest step (a slow spell of the machine shows in the most: on the 2-core VM
+    // the cheapest laws, ~0.3 µs a step, have had single steps of 100-300 µs).
+    let mut timings = vec![(glue::Paired::default(), (f64::INFINITY, 0.0f64)); chosen.len()];
     for _ in 0..budget.reps {
         for ((&strategy, model), (pairs, worst)) in chosen.iter().zip(&models).zip(&mut timings) {
             let mut c = controller(strategy, model.clone());
@@ -204,27 +207,26 @@ fn main() {
                 |r| direct(&mut c, &samples, r),
                 |r| through_fmi(&mut inst, &vrs, &samples, r),
             ));
-            *worst = worst.min(largest_step(
-                &mut instance(&import, strategy),
-                &vrs,
-                &samples,
-            ));
+            let largest = largest_step(&mut instance(&import, strategy), &vrs, &samples);
+            *worst = (worst.0.min(largest), worst.1.max(largest));
         }
     }
     println!(
-        "(medians over {} paired chunks of {} steps per strategy; largest step: the least over the repetitions)",
+        "(per strategy medians over {} paired chunks of up to {} steps: ratio and glue the median of the pairs'; mean over every step; largest step: each repetition's, the least and the most of them; per-call times and the floor best of {})",
         timings[0].0.chunks(),
-        glue::CHUNK
+        glue::CHUNK,
+        budget.reps
     );
     for (strategy, (pairs, worst)) in chosen.iter().zip(timings) {
         let label = strategy.item().name;
         let (d, f) = pairs.medians();
-        let mean = pairs.b.iter().sum::<f64>() / pairs.chunks() as f64;
+        let mean = pairs.mean_b();
         let [_, ratio, _] = pairs.ratio();
         let [lo, glue, hi] = pairs.difference();
         println!(
-            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns (mean {mean:8.1}, largest step {:7.1} µs)   ratio {ratio:.2}   glue {glue:6.1} ns (quartiles {lo:6.1} .. {hi:6.1}) = floor {:+6.1} ns",
-            worst / 1e3,
+            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns (mean {mean:8.1}, largest step {:6.1} / {:6.1} µs)   ratio {ratio:.2}   glue {glue:6.1} ns (quartiles {lo:6.1} .. {hi:6.1}) = floor {:+6.1} ns",
+            worst.0 / 1e3,
+            worst.1 / 1e3,
             glue - low.total()
         );
     }

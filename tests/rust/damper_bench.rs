@@ -35,8 +35,9 @@ fn direct(d: &mut MrDamper, r: std::ops::Range<usize>) {
     for k in r {
         let (x, v) = excitation(k);
         let (x_end, v_end) = d.extrapolated_inputs(x, v, H);
-        d.step(black_box(x), black_box(v), CURRENT, H).unwrap();
-        sum += d.force(x_end, v_end, CURRENT) + d.effective_current(CURRENT);
+        let i = black_box(CURRENT);
+        d.step(black_box(x), black_box(v), i, H).unwrap();
+        sum += d.force(x_end, v_end, i) + d.effective_current(i);
     }
     black_box(sum);
 }
@@ -79,7 +80,7 @@ fn main() {
     let budget = glue::Budget::from_args(FULL);
     let steps = budget.steps * budget.reps;
     println!(
-        "damper step, h = 1 ms, paper test at {CURRENT} A, {steps} steps in paired chunks of {}",
+        "damper step, h = 1 ms, paper test at {CURRENT} A, {steps} steps in paired chunks of up to {}",
         glue::CHUNK
     );
     println!(
@@ -113,10 +114,16 @@ fn main() {
     let (d, f) = step.medians();
     let [glue_lo, glue, glue_hi] = step.difference();
     let [r_lo, r, r_hi] = step.ratio();
-    println!("(medians over {} chunks)", step.chunks());
+    println!(
+        "(medians over {} paired chunks, glue and ratio the median of the pairs'; the exchange without a step and the per-call times best of {})",
+        step.chunks(),
+        budget.reps
+    );
     println!("direct Rust (step + outputs at its end):           {d:8.1} ns/step");
     println!("through FMI ABI (SetReal + DoStep + GetReal):      {f:8.1} ns/step");
-    println!("  of which SetReal + GetReal alone (no step, best): {exchange:8.1} ns/step");
+    println!(
+        "SetReal + GetReal without a step (GetReal recomputes the outputs): {exchange:.1} ns/step"
+    );
     println!(
         "glue (ABI - direct, paired) {glue:.1} ns (quartiles {glue_lo:.1} .. {glue_hi:.1}) beside the floor's SetReal + DoStep + GetReal {:.1} ns",
         low.total()

@@ -181,6 +181,8 @@ pub const CHUNK: usize = 1000;
 pub struct Paired {
     pub a: Vec<f64>,
     pub b: Vec<f64>,
+    /// Steps of each chunk (the last of a loop may be short).
+    pub steps: Vec<usize>,
 }
 
 /// Runs `a` and `b` over `0..steps` in chunks of [`CHUNK`] (each closure keeps its own state).
@@ -198,6 +200,7 @@ pub fn paired(
     };
     for (i, start) in (0..steps).step_by(CHUNK).enumerate() {
         let r = start..(start + CHUNK).min(steps);
+        out.steps.push(r.len());
         if i % 2 == 0 {
             out.a.push(timed(&mut a, r.clone()));
             out.b.push(timed(&mut b, r));
@@ -209,17 +212,32 @@ pub fn paired(
     out
 }
 
-/// The `q`-quantile (0 ≤ q ≤ 1, nearest rank) of `x`.
+/// The `q`-quantile (0 ≤ q ≤ 1) of `x`, linear between the order statistics (the median of an
+/// even count is the mean of the middle two).
 fn quantile(mut x: Vec<f64>, q: f64) -> f64 {
     assert!(!x.is_empty(), "no chunk was timed");
     x.sort_by(f64::total_cmp);
-    x[((x.len() - 1) as f64 * q).round() as usize]
+    let at = (x.len() - 1) as f64 * q;
+    let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+    x[lo] + (at - lo as f64) * (x[hi] - x[lo])
 }
 
 impl Paired {
     pub fn append(&mut self, mut other: Paired) {
         self.a.append(&mut other.a);
         self.b.append(&mut other.b);
+        self.steps.append(&mut other.steps);
+    }
+
+    /// Mean ns/step of `b` over every step.
+    pub fn mean_b(&self) -> f64 {
+        let total: f64 = self
+            .b
+            .iter()
+            .zip(&self.steps)
+            .map(|(t, &n)| t * n as f64)
+            .sum();
+        total / self.steps.iter().sum::<usize>() as f64
     }
 
     pub fn chunks(&self) -> usize {
@@ -231,13 +249,15 @@ impl Paired {
         (quantile(self.a.clone(), 0.5), quantile(self.b.clone(), 0.5))
     }
 
-    /// Quartiles (first, median, third) over the chunks of `b / a`.
+    /// Quartiles (first, median, third) over the chunks of `b / a` (the median ratio of the
+    /// pairs, not the ratio of the medians).
     pub fn ratio(&self) -> [f64; 3] {
         let r: Vec<f64> = self.a.iter().zip(&self.b).map(|(a, b)| b / a).collect();
         [0.25, 0.5, 0.75].map(|q| quantile(r.clone(), q))
     }
 
-    /// Quartiles over the chunks of `b − a` [ns/step].
+    /// Quartiles over the chunks of `b − a` [ns/step] (the median difference of the pairs, not
+    /// the difference of the medians).
     pub fn difference(&self) -> [f64; 3] {
         let d: Vec<f64> = self.a.iter().zip(&self.b).map(|(a, b)| b - a).collect();
         [0.25, 0.5, 0.75].map(|q| quantile(d.clone(), q))

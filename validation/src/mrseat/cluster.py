@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,10 +35,12 @@ class ShippedFile:
         path = scratch.directory() / f"file-{digest}" / self.name
         if not path.is_file():
             path.parent.mkdir(exist_ok=True)
-            partial = path.with_suffix(f".{os.getpid()}.part")
-            partial.write_bytes(self.data)
-            if executable:
-                partial.chmod(0o755)
+            # A partial file of its own: threads of one worker may write the same file at once.
+            fd, name = tempfile.mkstemp(dir=path.parent, suffix=".part")
+            partial = Path(name)
+            with os.fdopen(fd, "wb") as f:
+                f.write(self.data)
+            partial.chmod(0o755 if executable else 0o644)
             partial.replace(path)
         return path
 

@@ -131,7 +131,8 @@ def load_fmu(path: str | Path) -> FmuImage:
     key = (str(path), st.st_mtime_ns, st.st_size)
     with _IMAGES_LOCK:
         image = _IMAGES.get(key)
-        if image is None:
+        # Extracted again when its folder went (a worker's directory goes with the worker).
+        if image is None or not Path(image.unzipdir).is_dir():
             image = _extract(path)
             _IMAGES[key] = image
     return image

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from mrseat import interface, roads, sensors
+from mrseat import interface, roads, scratch, sensors
 from mrseat.scenarios import Scenario
 
 BINARY = "native-master"
@@ -133,7 +133,7 @@ def run_chunk(
         raise ValueError(
             f"scenario names must be unique in a chunk: {', '.join(twice)}"
         )
-    with tempfile.TemporaryDirectory(prefix="mrseat-native-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="native-", dir=scratch.directory()) as tmp:
         work = Path(tmp)
         spec = {
             "damper": str(damper_fmu),
@@ -156,7 +156,9 @@ def run_chunk(
             text=True,
             check=False,
             # The error's causes, without a backtrace.
-            env=os.environ | {"RUST_BACKTRACE": "0", "RUST_LIB_BACKTRACE": "0"},
+            # Its FMU extractions in the work folder, gone with it even if the binary is killed.
+            env=os.environ
+            | {"RUST_BACKTRACE": "0", "RUST_LIB_BACKTRACE": "0", "TMPDIR": str(work)},
         )
         if proc.returncode not in (0, SOME_FAILED):
             names = ", ".join(s.name for s in scenarios[:3])

@@ -30,7 +30,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
-from mrseat import cluster
+from mrseat import cluster, scratch
 
 TRAINERS = ("hybrid", "csa", "icsa")
 PAPER = {"runs": 20, "population": 50, "iterations": 500}
@@ -44,7 +44,7 @@ def train_run(
     failed."""
     exe = program.local_path(executable=True)
     start = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="mrseat-train-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="train-", dir=scratch.directory()) as tmp:
         out = Path(tmp, "out")
         cmd = [str(exe), "--trainer", trainer, "--only-run", str(run), *args]
         done = subprocess.run(
