@@ -4,8 +4,9 @@
 //! (ABI step − direct step) beside the floor: the same calls on a slave that only moves values
 //! (`tests/floor-fmu`, `glue.rs`). The measurements are those of the seat on a class-D road at
 //! 1 m/s (`seat_cab`'s plant and road, a 1500 N s/m damper): realistic motion for the laws that
-//! iterate (the MPC). Direct and ABI steps are timed in paired chunks (`glue::paired`): the figures
-//! are medians over the chunks, and the mean through the ABI. Targets: glue within 100 ns of the
+//! iterate (the MPC). Direct steps, ABI steps and the floor's are timed interleaved a chunk at a
+//! time (`glue::interleaved`): the figures are medians over the chunks of statistics taken within
+//! each chunk, and the mean through the ABI. Targets: glue within 100 ns of the
 //! floor; the MPC's step through the ABI at most 20 µs on average and 200 µs at worst (the largest
 //! single step is printed).
 //!
@@ -118,8 +119,8 @@ fn through_fmi(
 }
 
 /// The largest single step through the ABI over the samples, each step timed (apart from the
-/// paired loops, which must not carry two clock reads per step that the direct loop does not make:
-/// about 65 ns on the 2-core machine).
+/// interleaved loops, which must not carry two clock reads per step that the direct loop does not
+/// make: about 65 ns on the 2-core machine).
 fn largest_step(c: &mut InstanceCS, vrs: &[u32; 6], samples: &[[f64; 5]]) -> f64 {
     let mut out = [0.0];
     let mut largest = 0.0f64;
@@ -171,8 +172,9 @@ fn main() {
     let ours = glue::calls(&import, &none, &inputs, &values, &current, H, budget);
     glue::print_calls(&ours, &low, inputs.len(), 1);
     println!(
-        "floor: SetReal + GetReal + DoStep {:.1} ns; target: glue (through FMI - direct) <= floor + 100 ns",
-        low.total()
+        "floor: SetReal + GetReal + DoStep {:.1} ns (best of {}); target: glue (through FMI - direct) <= floor + 100 ns",
+        low.total(),
+        budget.reps
     );
     let only = std::env::args().skip_while(|a| a != "--strategy").nth(1);
     let chosen: Vec<Strategy> = Strategy::ALL
@@ -187,47 +189,53 @@ fn main() {
     let vrs: [u32; 6] = [
         inputs[0], inputs[1], inputs[2], inputs[3], inputs[4], current[0],
     ];
-    // Each repetition runs every strategy once (direct and through the ABI in paired chunks, then a
-    // pass for the largest step), so that a slow spell of the machine costs one repetition of
-    // several strategies, not every repetition of one.
+    // Each repetition runs every strategy once (direct, through the ABI and the same calls on the
+    // floor, interleaved a chunk at a time; then a pass for the largest step), so that a slow spell
+    // of the machine costs one repetition of several strategies, not every repetition of one.
     let models: Vec<Option<anfis::Anfis>> = chosen
         .iter()
         .map(|s| s.uses_anfis().then(|| model.clone()))
         .collect();
-    // Per strategy: the paired chunks, and the least and the most over the repetitions of a
+    // Per strategy: the interleaved chunks, and the least and the most over the repetitions of a
     // repetition's largest step (a slow spell of the machine shows in the most: on the 2-core VM
     // the cheapest laws, ~0.3 µs a step, have had single steps of 100-300 µs).
-    let mut timings = vec![(glue::Paired::default(), (f64::INFINITY, 0.0f64)); chosen.len()];
+    let mut timings = vec![(glue::Interleaved::default(), (f64::INFINITY, 0.0f64)); chosen.len()];
     for _ in 0..budget.reps {
-        for ((&strategy, model), (pairs, worst)) in chosen.iter().zip(&models).zip(&mut timings) {
+        for ((&strategy, model), (run, worst)) in chosen.iter().zip(&models).zip(&mut timings) {
             let mut c = controller(strategy, model.clone());
             let mut inst = instance(&import, strategy);
-            pairs.append(glue::paired(
+            let mut cheapest = glue::started(&floor, &none);
+            // Loops 0, 1, 2: direct, through our ABI, the same calls on the floor.
+            run.append(glue::interleaved(
                 samples.len(),
-                |r| direct(&mut c, &samples, r),
-                |r| through_fmi(&mut inst, &vrs, &samples, r),
+                &mut [
+                    &mut |r| direct(&mut c, &samples, r),
+                    &mut |r| through_fmi(&mut inst, &vrs, &samples, r),
+                    &mut |r| through_fmi(&mut cheapest, &vrs, &samples, r),
+                ],
             ));
             let largest = largest_step(&mut instance(&import, strategy), &vrs, &samples);
             *worst = (worst.0.min(largest), worst.1.max(largest));
         }
     }
     println!(
-        "(per strategy medians over {} paired chunks of up to {} steps: ratio and glue the median of the pairs'; mean over every step; largest step: each repetition's, the least and the most of them; per-call times and the floor best of {})",
+        "(per strategy medians over {} chunks of up to {} steps, each statistic taken within a chunk; mean over every step; largest step: each repetition's, the least and the most of them)",
         timings[0].0.chunks(),
-        glue::CHUNK,
-        budget.reps
+        glue::CHUNK
     );
-    for (strategy, (pairs, worst)) in chosen.iter().zip(timings) {
+    for (strategy, (run, worst)) in chosen.iter().zip(timings) {
         let label = strategy.item().name;
-        let (d, f) = pairs.medians();
-        let mean = pairs.mean_b();
-        let [_, ratio, _] = pairs.ratio();
-        let [lo, glue, hi] = pairs.difference();
+        let [_, ratio, _] = run.quartiles(|t| t[1] / t[0]);
+        let [_, glue, _] = run.quartiles(|t| t[1] - t[0]);
+        let [lo, over, hi] = run.quartiles(|t| t[1] - t[0] - t[2]);
         println!(
-            "strategy {label:16} direct {d:8.1} ns   through FMI {f:8.1} ns (mean {mean:8.1}, largest step {:6.1} / {:6.1} µs)   ratio {ratio:.2}   glue {glue:6.1} ns (quartiles {lo:6.1} .. {hi:6.1}) = floor {:+6.1} ns",
+            "strategy {label:16} direct {:8.1} ns   through FMI {:8.1} ns (mean {:8.1}, largest step {:6.1} / {:6.1} µs)   ratio {ratio:.2}   glue {glue:6.1} ns = floor ({:4.1}) {over:+6.1} ns (quartiles {lo:+6.1} .. {hi:+6.1})",
+            run.median(0),
+            run.median(1),
+            run.mean(1),
             worst.0 / 1e3,
             worst.1 / 1e3,
-            glue - low.total()
+            run.median(2),
         );
     }
 }

@@ -4,7 +4,8 @@
 //! step (the step, then its outputs at the step's end: the force at the inputs as continued over
 //! the step, the effective current), so that the glue (ABI step − direct step) is what the ABI
 //! adds; it is printed beside the floor, the same calls on a slave that only moves values
-//! (`tests/floor-fmu`, `glue.rs`). Target: ABI step within 10 % of the direct step.
+//! (`tests/floor-fmu`, `glue.rs`). The three loops run interleaved over the same steps, a chunk of
+//! each in turn (`glue::interleaved`). Target: ABI step within 10 % of the direct step.
 //!
 //! `cargo run --release -p integration-tests --example damper_bench [-- --quick]` (after packing the
 //! FMUs; `--quick` only checks that it runs).
@@ -30,10 +31,9 @@ fn excitation(k: usize) -> (f64, f64) {
 }
 
 /// The model alone: the work of the FMU's step over the steps `r`.
-fn direct(d: &mut MrDamper, r: std::ops::Range<usize>) {
+fn direct(d: &mut MrDamper, samples: &[(f64, f64)], r: std::ops::Range<usize>) {
     let mut sum = 0.0;
-    for k in r {
-        let (x, v) = excitation(k);
+    for &(x, v) in &samples[r] {
         let (x_end, v_end) = d.extrapolated_inputs(x, v, H);
         let i = black_box(CURRENT);
         d.step(black_box(x), black_box(v), i, H).unwrap();
@@ -56,11 +56,17 @@ fn instance(import: &fmi::fmi2::import::Fmi2Import) -> (InstanceCS, [u32; 3]) {
 }
 
 /// The steps `r` through the ABI; with `step = false` only the SetReal/GetReal exchange.
-fn through_fmi(inst: &mut InstanceCS, vrs: [u32; 3], step: bool, r: std::ops::Range<usize>) {
+fn through_fmi(
+    inst: &mut InstanceCS,
+    vrs: [u32; 3],
+    step: bool,
+    samples: &[(f64, f64)],
+    r: std::ops::Range<usize>,
+) {
     let mut out = [0.0];
     let mut sum = 0.0;
     for k in r {
-        let (x, v) = excitation(k);
+        let (x, v) = samples[k];
         inst.set_real(&vrs[..2], &[black_box(x), black_box(v)])
             .unwrap();
         if step {
@@ -80,7 +86,7 @@ fn main() {
     let budget = glue::Budget::from_args(FULL);
     let steps = budget.steps * budget.reps;
     println!(
-        "damper step, h = 1 ms, paper test at {CURRENT} A, {steps} steps in paired chunks of up to {}",
+        "damper step, h = 1 ms, paper test at {CURRENT} A, {steps} steps in interleaved chunks of up to {}",
         glue::CHUNK
     );
     println!(
@@ -92,15 +98,23 @@ fn main() {
     );
     let mut d = MrDamper::new(DamperParams::PAPER, SolverSettings::default()).unwrap();
     d.initialize(0.0, CURRENT);
-    let (mut inst, vrs) = instance(&import);
-    let step = glue::paired(
+    // The excitation computed ahead, so that no loop carries its sine and cosine (the floor's loop
+    // would be half that).
+    let samples: Vec<(f64, f64)> = (0..steps).map(excitation).collect();
+    let (mut ours, vrs) = instance(&import);
+    let (mut cheapest, floor_vrs) = instance(&floor);
+    // Loops 0, 1, 2: direct, through our ABI, the same calls on the floor.
+    let run = glue::interleaved(
         steps,
-        |r| direct(&mut d, r),
-        |r| through_fmi(&mut inst, vrs, true, r),
+        &mut [
+            &mut |r| direct(&mut d, &samples, r),
+            &mut |r| through_fmi(&mut ours, vrs, true, &samples, r),
+            &mut |r| through_fmi(&mut cheapest, floor_vrs, true, &samples, r),
+        ],
     );
     let (mut alone, vrs) = instance(&import);
     let exchange = glue::best(budget.reps, budget.steps, |n| {
-        through_fmi(&mut alone, vrs, false, 0..n)
+        through_fmi(&mut alone, vrs, false, &samples, 0..n)
     });
     let md = import.model_description();
     let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
@@ -109,28 +123,37 @@ fn main() {
         inst.set_real(&[vr("current")], &[CURRENT]).unwrap();
     };
     let values = [0.01, 0.05];
-    let ours = glue::calls(&import, &set_current, &inputs, &values, &force, H, budget);
+    let per_call = glue::calls(&import, &set_current, &inputs, &values, &force, H, budget);
     let low = glue::calls(&floor, &set_current, &inputs, &values, &force, H, budget);
-    let (d, f) = step.medians();
-    let [glue_lo, glue, glue_hi] = step.difference();
-    let [r_lo, r, r_hi] = step.ratio();
+    let [g_lo, g, g_hi] = run.quartiles(|t| t[1] - t[0]);
+    let [o_lo, o, o_hi] = run.quartiles(|t| t[1] - t[0] - t[2]);
+    let [r_lo, r, r_hi] = run.quartiles(|t| t[1] / t[0]);
     println!(
-        "(medians over {} paired chunks, glue and ratio the median of the pairs'; the exchange without a step and the per-call times best of {})",
-        step.chunks(),
+        "(medians over {} chunks, each statistic taken within a chunk; the exchange without a step and the per-call times best of {})",
+        run.chunks(),
         budget.reps
     );
-    println!("direct Rust (step + outputs at its end):           {d:8.1} ns/step");
-    println!("through FMI ABI (SetReal + DoStep + GetReal):      {f:8.1} ns/step");
+    println!(
+        "direct Rust (step + outputs at its end):       {:8.1} ns/step",
+        run.median(0)
+    );
+    println!(
+        "through FMI ABI (SetReal + DoStep + GetReal):  {:8.1} ns/step",
+        run.median(1)
+    );
+    println!(
+        "the same calls on the floor:                   {:8.1} ns/step",
+        run.median(2)
+    );
     println!(
         "SetReal + GetReal without a step (GetReal recomputes the outputs): {exchange:.1} ns/step"
     );
     println!(
-        "glue (ABI - direct, paired) {glue:.1} ns (quartiles {glue_lo:.1} .. {glue_hi:.1}) beside the floor's SetReal + DoStep + GetReal {:.1} ns",
-        low.total()
+        "glue (ABI - direct) {g:.1} ns (quartiles {g_lo:.1} .. {g_hi:.1}) = floor + {o:.1} ns (quartiles {o_lo:.1} .. {o_hi:.1})"
     );
-    glue::print_calls(&ours, &low, 2, 1);
+    glue::print_calls(&per_call, &low, 2, 1);
     println!(
-        "ratio FMI / direct (paired): {r:.3}, quartiles {r_lo:.3} .. {r_hi:.3}  (glue overhead {:+.1} %; target <= +10 %)",
+        "ratio FMI / direct: {r:.3}, quartiles {r_lo:.3} .. {r_hi:.3}  (glue overhead {:+.1} %; target <= +10 %)",
         100.0 * (r - 1.0)
     );
 }

@@ -169,44 +169,43 @@ pub fn print_calls(ours: &Calls, floor: &Calls, n_in: usize, n_out: usize) {
     );
 }
 
-/// Chunk length of [`paired`]: ~0.5 ms of damper steps, short beside the machine's slow spells and
-/// long beside the two clock reads per chunk.
+/// Chunk length of [`interleaved`]: ~0.5 ms of damper steps, short beside the machine's slow
+/// spells and long beside the two clock reads per chunk.
 pub const CHUNK: usize = 1000;
 
-/// Per-chunk ns/step of two loops `a` and `b` over the same steps, timed in turn one chunk at a
-/// time (the order alternating from chunk to chunk), so that a change of machine speed — seconds
-/// long on a shared VM, where best-of-N over whole loops moved the damper's ratio by ±7 % from run
-/// to run — hits both of a pair alike.
+/// Per-chunk ns/step of several loops over the same steps (say the direct path, the ABI and the
+/// floor), timed in turn one chunk at a time (the order rotating from chunk to chunk), so that a
+/// change of machine speed — seconds long on a shared VM, where best-of-N over whole loops moved
+/// the damper's ratio by ±7 % and the controller's glue by ±50 ns from run to run — hits every
+/// loop of a chunk alike. Statistics of a chunk (a ratio, a difference) are taken within the
+/// chunk, then their median over the chunks.
 #[derive(Clone, Debug, Default)]
-pub struct Paired {
-    pub a: Vec<f64>,
-    pub b: Vec<f64>,
-    /// Steps of each chunk (the last of a loop may be short).
+pub struct Interleaved {
+    /// `times[k][c]`: ns/step of loop `k` in chunk `c`.
+    pub times: Vec<Vec<f64>>,
+    /// Steps of each chunk (the last of a run may be short).
     pub steps: Vec<usize>,
 }
 
-/// Runs `a` and `b` over `0..steps` in chunks of [`CHUNK`] (each closure keeps its own state).
-pub fn paired(
-    steps: usize,
-    mut a: impl FnMut(Range<usize>),
-    mut b: impl FnMut(Range<usize>),
-) -> Paired {
-    let mut out = Paired::default();
-    let timed = |f: &mut dyn FnMut(Range<usize>), r: Range<usize>| {
-        let n = r.len() as f64;
-        let start = Instant::now();
-        f(r);
-        start.elapsed().as_nanos() as f64 / n
+/// Runs each of `loops` over `0..steps` in chunks of [`CHUNK`] (each closure keeps its own state).
+pub fn interleaved(steps: usize, loops: &mut [&mut dyn FnMut(Range<usize>)]) -> Interleaved {
+    let n = loops.len();
+    let mut out = Interleaved {
+        times: vec![Vec::new(); n],
+        steps: Vec::new(),
     };
-    for (i, start) in (0..steps).step_by(CHUNK).enumerate() {
+    for (c, start) in (0..steps).step_by(CHUNK).enumerate() {
         let r = start..(start + CHUNK).min(steps);
         out.steps.push(r.len());
-        if i % 2 == 0 {
-            out.a.push(timed(&mut a, r.clone()));
-            out.b.push(timed(&mut b, r));
-        } else {
-            out.b.push(timed(&mut b, r.clone()));
-            out.a.push(timed(&mut a, r));
+        let mut chunk = vec![0.0; n];
+        for j in 0..n {
+            let k = (c + j) % n;
+            let t = Instant::now();
+            loops[k](r.clone());
+            chunk[k] = t.elapsed().as_nanos() as f64 / r.len() as f64;
+        }
+        for (times, t) in out.times.iter_mut().zip(chunk) {
+            times.push(t);
         }
     }
     out
@@ -222,17 +221,32 @@ fn quantile(mut x: Vec<f64>, q: f64) -> f64 {
     x[lo] + (at - lo as f64) * (x[hi] - x[lo])
 }
 
-impl Paired {
-    pub fn append(&mut self, mut other: Paired) {
-        self.a.append(&mut other.a);
-        self.b.append(&mut other.b);
-        self.steps.append(&mut other.steps);
+impl Interleaved {
+    /// The chunks of `other` after these (the same loops).
+    pub fn append(&mut self, other: Interleaved) {
+        if self.times.is_empty() {
+            *self = other;
+            return;
+        }
+        assert_eq!(self.times.len(), other.times.len(), "other loops");
+        for (a, b) in self.times.iter_mut().zip(other.times) {
+            a.extend(b);
+        }
+        self.steps.extend(other.steps);
     }
 
-    /// Mean ns/step of `b` over every step.
-    pub fn mean_b(&self) -> f64 {
-        let total: f64 = self
-            .b
+    pub fn chunks(&self) -> usize {
+        self.steps.len()
+    }
+
+    /// Median ns/step of loop `k` over the chunks.
+    pub fn median(&self, k: usize) -> f64 {
+        quantile(self.times[k].clone(), 0.5)
+    }
+
+    /// Mean ns/step of loop `k` over every step.
+    pub fn mean(&self, k: usize) -> f64 {
+        let total: f64 = self.times[k]
             .iter()
             .zip(&self.steps)
             .map(|(t, &n)| t * n as f64)
@@ -240,26 +254,11 @@ impl Paired {
         total / self.steps.iter().sum::<usize>() as f64
     }
 
-    pub fn chunks(&self) -> usize {
-        self.a.len()
-    }
-
-    /// Median ns/step of `a` and of `b`.
-    pub fn medians(&self) -> (f64, f64) {
-        (quantile(self.a.clone(), 0.5), quantile(self.b.clone(), 0.5))
-    }
-
-    /// Quartiles (first, median, third) over the chunks of `b / a` (the median ratio of the
-    /// pairs, not the ratio of the medians).
-    pub fn ratio(&self) -> [f64; 3] {
-        let r: Vec<f64> = self.a.iter().zip(&self.b).map(|(a, b)| b / a).collect();
-        [0.25, 0.5, 0.75].map(|q| quantile(r.clone(), q))
-    }
-
-    /// Quartiles over the chunks of `b − a` [ns/step] (the median difference of the pairs, not
-    /// the difference of the medians).
-    pub fn difference(&self) -> [f64; 3] {
-        let d: Vec<f64> = self.a.iter().zip(&self.b).map(|(a, b)| b - a).collect();
-        [0.25, 0.5, 0.75].map(|q| quantile(d.clone(), q))
+    /// Quartiles (first, median, third) over the chunks of `f` of a chunk's times (one per loop).
+    pub fn quartiles(&self, f: impl Fn(&[f64]) -> f64) -> [f64; 3] {
+        let per_chunk: Vec<f64> = (0..self.chunks())
+            .map(|c| f(&self.times.iter().map(|t| t[c]).collect::<Vec<_>>()))
+            .collect();
+        [0.25, 0.5, 0.75].map(|q| quantile(per_chunk.clone(), q))
     }
 }
