@@ -81,23 +81,15 @@ fn direct(c: &mut SeatController, samples: &[[f64; 5]], r: std::ops::Range<usize
 }
 
 /// An initialised SeatController instance running `strategy`.
-fn instance(
-    import: &fmi::fmi2::import::Fmi2Import,
-    strategy: Strategy,
-) -> fmi::fmi2::instance::InstanceCS {
+fn instance(import: &fmi::fmi2::import::Fmi2Import, strategy: Strategy) -> InstanceCS {
     let md = import.model_description();
-    let mut c = import.instantiate_cs("bench", false, false).unwrap();
-    c.setup_experiment(None, 0.0, None).unwrap();
-    c.set_integer(
-        &[md.model_variable_by_name("strategy")
-            .unwrap()
-            .value_reference],
-        &[strategy.code()],
-    )
-    .unwrap();
-    Common::enter_initialization_mode(&mut c).unwrap();
-    Common::exit_initialization_mode(&mut c).unwrap();
-    c
+    let vr = md
+        .model_variable_by_name("strategy")
+        .unwrap()
+        .value_reference;
+    glue::started(import, &|c: &mut InstanceCS| {
+        c.set_integer(&[vr], &[strategy.code()]).unwrap();
+    })
 }
 
 /// The samples `r` through the ABI of `c`, whose inputs and output are `vrs` (5 + `current`).

@@ -42,19 +42,6 @@ fn direct(d: &mut MrDamper, samples: &[(f64, f64)], r: std::ops::Range<usize>) {
     black_box(sum);
 }
 
-/// An initialised MRDamper instance at `CURRENT`, and the value references of stroke, stroke
-/// velocity and force.
-fn instance(import: &fmi::fmi2::import::Fmi2Import) -> (InstanceCS, [u32; 3]) {
-    let md = import.model_description();
-    let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
-    let mut inst = import.instantiate_cs("bench", false, false).unwrap();
-    inst.setup_experiment(None, 0.0, None).unwrap();
-    Common::enter_initialization_mode(&mut inst).unwrap();
-    inst.set_real(&[vr("current")], &[CURRENT]).unwrap();
-    Common::exit_initialization_mode(&mut inst).unwrap();
-    (inst, [vr("stroke"), vr("stroke_velocity"), vr("force")])
-}
-
 /// The steps `r` through the ABI; with `step = false` only the SetReal/GetReal exchange.
 fn through_fmi(
     inst: &mut InstanceCS,
@@ -101,27 +88,31 @@ fn main() {
     // The excitation computed ahead, so that no loop carries its sine and cosine (the floor's loop
     // would be half that).
     let samples: Vec<(f64, f64)> = (0..steps).map(excitation).collect();
-    let (mut ours, vrs) = instance(&import);
-    let (mut cheapest, floor_vrs) = instance(&floor);
+    let md = import.model_description();
+    let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
+    let (inputs, force) = ([vr("stroke"), vr("stroke_velocity")], [vr("force")]);
+    let vrs = [inputs[0], inputs[1], force[0]];
+    let set_current = |inst: &mut InstanceCS| {
+        inst.set_real(&[vr("current")], &[CURRENT]).unwrap();
+    };
+    // The floor carries the damper's modelDescription.xml: the same value references.
+    let (mut ours, mut cheapest) = (
+        glue::started(&import, &set_current),
+        glue::started(&floor, &set_current),
+    );
     // Loops 0, 1, 2: direct, through our ABI, the same calls on the floor.
     let run = glue::interleaved(
         steps,
         &mut [
             &mut |r| direct(&mut d, &samples, r),
             &mut |r| through_fmi(&mut ours, vrs, true, &samples, r),
-            &mut |r| through_fmi(&mut cheapest, floor_vrs, true, &samples, r),
+            &mut |r| through_fmi(&mut cheapest, vrs, true, &samples, r),
         ],
     );
-    let (mut alone, vrs) = instance(&import);
+    let mut alone = glue::started(&import, &set_current);
     let exchange = glue::best(budget.reps, budget.steps, |n| {
         through_fmi(&mut alone, vrs, false, &samples, 0..n)
     });
-    let md = import.model_description();
-    let vr = |n: &str| md.model_variable_by_name(n).unwrap().value_reference;
-    let (inputs, force) = ([vr("stroke"), vr("stroke_velocity")], [vr("force")]);
-    let set_current = |inst: &mut InstanceCS| {
-        inst.set_real(&[vr("current")], &[CURRENT]).unwrap();
-    };
     let values = [0.01, 0.05];
     let per_call = glue::calls(&import, &set_current, &inputs, &values, &force, H, budget);
     let low = glue::calls(&floor, &set_current, &inputs, &values, &force, H, budget);

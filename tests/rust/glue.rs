@@ -1,6 +1,7 @@
 //! The floor of the glue benchmarks: `tests/floor-fmu` (a slave that only moves values) packed with a
 //! real FMU's modelDescription.xml, and per-call timings of the calls a master makes each step, on
-//! our FMU and on the floor in the same run; and paired timing of two loops over the same steps.
+//! our FMU and on the floor in the same run; and interleaved timing of several loops over the same
+//! steps.
 
 use std::hint::black_box;
 use std::io::{Cursor, Read, Write};
@@ -211,14 +212,16 @@ pub fn interleaved(steps: usize, loops: &mut [&mut dyn FnMut(Range<usize>)]) -> 
     out
 }
 
-/// The `q`-quantile (0 ≤ q ≤ 1) of `x`, linear between the order statistics (the median of an
-/// even count is the mean of the middle two).
-fn quantile(mut x: Vec<f64>, q: f64) -> f64 {
+/// The quartiles (first, median, third) of `x`, linear between the order statistics (the median
+/// of an even count is the mean of the middle two).
+fn quartiles(mut x: Vec<f64>) -> [f64; 3] {
     assert!(!x.is_empty(), "no chunk was timed");
     x.sort_by(f64::total_cmp);
-    let at = (x.len() - 1) as f64 * q;
-    let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
-    x[lo] + (at - lo as f64) * (x[hi] - x[lo])
+    [0.25, 0.5, 0.75].map(|q| {
+        let at = (x.len() - 1) as f64 * q;
+        let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+        x[lo] + (at - lo as f64) * (x[hi] - x[lo])
+    })
 }
 
 impl Interleaved {
@@ -241,7 +244,7 @@ impl Interleaved {
 
     /// Median ns/step of loop `k` over the chunks.
     pub fn median(&self, k: usize) -> f64 {
-        quantile(self.times[k].clone(), 0.5)
+        quartiles(self.times[k].clone())[1]
     }
 
     /// Mean ns/step of loop `k` over every step.
@@ -256,9 +259,10 @@ impl Interleaved {
 
     /// Quartiles (first, median, third) over the chunks of `f` of a chunk's times (one per loop).
     pub fn quartiles(&self, f: impl Fn(&[f64]) -> f64) -> [f64; 3] {
-        let per_chunk: Vec<f64> = (0..self.chunks())
-            .map(|c| f(&self.times.iter().map(|t| t[c]).collect::<Vec<_>>()))
-            .collect();
-        [0.25, 0.5, 0.75].map(|q| quantile(per_chunk.clone(), q))
+        quartiles(
+            (0..self.chunks())
+                .map(|c| f(&self.times.iter().map(|t| t[c]).collect::<Vec<_>>()))
+                .collect(),
+        )
     }
 }
