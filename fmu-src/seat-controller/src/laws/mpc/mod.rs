@@ -499,12 +499,7 @@ impl Mpc {
             self.linear[j] = c;
         }
         self.linear[0] -= 2.0 * r_rate * previous;
-        let scale = self
-            .qp
-            .hessian()
-            .iter()
-            .step_by(n + 1)
-            .fold(0.0f64, |a, &d| a.max(d));
+        let scale = self.qp.diagonal().fold(0.0f64, f64::max);
         let settings = Settings {
             max_iterations: s.params.mpc.max_iterations as usize,
             tolerance: 1e-9 * scale * 100.0 + 1e-15,

@@ -21,9 +21,10 @@ pub(crate) enum QpFailure {
 #[derive(Clone, Debug)]
 pub(crate) struct BoxQp {
     n: usize,
-    /// `H`, row-major `n × n`.
+    /// `H`, column-major `n × n` (its product with a vector runs down the columns: `n` independent
+    /// sums, each in the order of a row-by-row dot product, so the same numbers, vectorised).
     h: Vec<f64>,
-    /// Row-major `n × n` scratch: the Cholesky factor of the free block of the variables
+    /// Column-major `n × n` scratch: the Cholesky factor of the free block of the variables
     /// `factored` (when `factored_valid`).
     chol: Vec<f64>,
     factored: Vec<usize>,
@@ -57,7 +58,7 @@ impl BoxQp {
         );
         BoxQp {
             n,
-            h,
+            h: (0..n * n).map(|k| h[(k % n) * n + k / n]).collect(),
             chol: vec![0.0; n * n],
             factored: Vec::with_capacity(n),
             factored_valid: false,
@@ -71,19 +72,28 @@ impl BoxQp {
         }
     }
 
-    /// `hu = H u` into `hu`, and returns `½ uᵀHu + cᵀu` (the gradient `c + H u` follows from
-    /// `hu`, so an accepted trial point's product serves the next iteration).
+    /// `hu = H u` into `hu` (`h` column-major), and returns `½ uᵀHu + cᵀu` (the gradient `c + H u`
+    /// follows from `hu`, so an accepted trial point's product serves the next iteration). Each
+    /// `hu[i]` sums `H[i][j] u[j]` over `j` in order from `−0`, as `Iterator::sum` of row `i` does.
+    #[inline(always)]
     fn objective(n: usize, h: &[f64], c: &[f64], u: &[f64], hu: &mut [f64]) -> f64 {
+        let hu = &mut hu[..n];
+        hu.fill(-0.0);
+        for (column, &uj) in h.chunks_exact(n).zip(u) {
+            for (s, &hij) in hu.iter_mut().zip(column) {
+                *s += hij * uj;
+            }
+        }
         let mut f = 0.0;
         for i in 0..n {
-            hu[i] = (0..n).map(|j| h[i * n + j] * u[j]).sum();
             f += u[i] * (0.5 * hu[i] + c[i]);
         }
         f
     }
 
-    pub fn hessian(&self) -> &[f64] {
-        &self.h
+    /// The diagonal of `H`.
+    pub fn diagonal(&self) -> impl Iterator<Item = f64> + '_ {
+        self.h.iter().step_by(self.n + 1).copied()
     }
 
     /// Solves in place from the warm start `u`; returns the iterations used. On failure `u` is
@@ -98,11 +108,36 @@ impl BoxQp {
     ) -> Result<usize, QpFailure> {
         // Lent to the iteration, which borrows the workspace mutably (taking a Vec allocates nothing).
         let h = std::mem::take(&mut self.h);
+        #[cfg(target_arch = "x86_64")]
+        let result = if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            unsafe { self.solve_avx2(&h, c, lo, hi, u, settings) }
+        } else {
+            self.solve_with(&h, c, lo, hi, u, settings)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
         let result = self.solve_with(&h, c, lo, hi, u, settings);
         self.h = h;
         result
     }
 
+    /// [`BoxQp::solve_with`] compiled for AVX2: wider vectors, the same numbers (no fused
+    /// multiply–add, and Rust does not reorder floating-point operations).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_avx2(
+        &mut self,
+        h: &[f64],
+        c: &[f64],
+        lo: &[f64],
+        hi: &[f64],
+        u: &mut [f64],
+        settings: Settings,
+    ) -> Result<usize, QpFailure> {
+        self.solve_with(h, c, lo, hi, u, settings)
+    }
+
+    #[inline(always)]
     fn solve_with(
         &mut self,
         h: &[f64],
@@ -169,27 +204,36 @@ impl BoxQp {
         Err(QpFailure::IterationCap)
     }
 
-    /// The Cholesky factor of `H_FF` (the free set `free`) into the leading `m × m` of `chol`
-    /// (row-major, lower); remembered as the factor of that free set when it succeeds.
+    /// The Cholesky factor `L` of `H_FF` (the free set `free`) into the leading `m × m` of `chol`,
+    /// column by column (`L[a][b]` at `chol[b·n + a]`); remembered as the factor of that free set
+    /// when it succeeds. Every entry is `(H[a][b] − Σ_{k<b} L[a][k] L[b][k]) / L[b][b]`, its sum in
+    /// ascending `k` as a row-by-row factorisation makes it; a column's entries are independent
+    /// sums, computed side by side.
+    #[inline(always)]
     fn factor(&mut self, h: &[f64]) -> Result<(), QpFailure> {
         let n = self.n;
         let m = self.free.len();
         self.factored_valid = false;
-        for a in 0..m {
-            for b in 0..=a {
-                let mut s = h[self.free[a] * n + self.free[b]];
-                for k in 0..b {
-                    s -= self.chol[a * n + k] * self.chol[b * n + k];
-                }
-                if a == b {
-                    if s.is_nan() || s <= 0.0 {
-                        return Err(QpFailure::Numerical);
-                    }
-                    self.chol[a * n + a] = s.sqrt();
-                } else {
-                    self.chol[a * n + b] = s / self.chol[b * n + b];
+        for b in 0..m {
+            let (done, rest) = self.chol.split_at_mut(b * n);
+            let column = &mut rest[b..m];
+            let hb = &h[self.free[b] * n..];
+            for (s, &fa) in column.iter_mut().zip(&self.free[b..m]) {
+                *s = hb[fa];
+            }
+            for earlier in done.chunks_exact(n) {
+                let lbk = earlier[b];
+                for (s, &lak) in column.iter_mut().zip(&earlier[b..m]) {
+                    *s -= lak * lbk;
                 }
             }
+            let d = column[0];
+            if d.is_nan() || d <= 0.0 {
+                return Err(QpFailure::Numerical);
+            }
+            let d = d.sqrt();
+            column[0] = d;
+            column[1..].iter_mut().for_each(|s| *s /= d);
         }
         self.factored.clear();
         self.factored.extend_from_slice(&self.free);
@@ -198,26 +242,32 @@ impl BoxQp {
     }
 
     /// `step` = the Newton step on the free variables (`H_FF d = −g_F`), 0 on the others.
+    #[inline(always)]
     fn newton_step(&mut self, h: &[f64]) -> Result<(), QpFailure> {
         let n = self.n;
         let m = self.free.len();
         if !(self.factored_valid && self.factored == self.free) {
             self.factor(h)?;
         }
-        // Forward then backward substitution.
-        for a in 0..m {
-            let mut s = -self.grad[self.free[a]];
-            for k in 0..a {
-                s -= self.chol[a * n + k] * self.rhs[k];
+        // Forward substitution by columns (each entry's sum in ascending k), then backward.
+        for (r, &f) in self.rhs.iter_mut().zip(&self.free) {
+            *r = -self.grad[f];
+        }
+        for k in 0..m {
+            let column = &self.chol[k * n..k * n + m];
+            let x = self.rhs[k] / column[k];
+            self.rhs[k] = x;
+            for (s, &lak) in self.rhs[k + 1..m].iter_mut().zip(&column[k + 1..]) {
+                *s -= lak * x;
             }
-            self.rhs[a] = s / self.chol[a * n + a];
         }
         for a in (0..m).rev() {
+            let column = &self.chol[a * n..a * n + m];
             let mut s = self.rhs[a];
-            for k in a + 1..m {
-                s -= self.chol[k * n + a] * self.rhs[k];
+            for (&lka, &x) in column[a + 1..].iter().zip(&self.rhs[a + 1..m]) {
+                s -= lka * x;
             }
-            self.rhs[a] = s / self.chol[a * n + a];
+            self.rhs[a] = s / column[a];
         }
         self.step.iter_mut().for_each(|d| *d = 0.0);
         for a in 0..m {
@@ -310,6 +360,54 @@ mod tests {
         max_iterations: 50,
         tolerance: 1e-10,
     };
+
+    #[test]
+    fn the_product_is_each_rows_sum_bit_for_bit() {
+        // The column-major product gives what summing each row of `H` does (`Iterator::sum`),
+        // signed zeros included, so the MPC's plans are those of the row-by-row product.
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for trial in 0..200 {
+            let n = 1 + trial % 40;
+            let (mut h, c, _, _) = random_problem(&mut rng, n);
+            // Not quite symmetric, as a Hessian summed in floating point may be: a transposed
+            // product would show.
+            h.iter_mut().for_each(|x| *x += rng.gen_range(-1e-3..1e-3));
+            let mut u: Vec<f64> = (0..n).map(|_| rng.gen_range(-1e3..1e3)).collect();
+            if trial % 4 == 0 {
+                // Zero products of either sign.
+                u.iter_mut().step_by(2).for_each(|x| *x = 0.0);
+                h.iter_mut().step_by(3).for_each(|x| *x = -0.0);
+            }
+            let qp = BoxQp::new(n, h.clone());
+            let mut hu = vec![f64::NAN; n];
+            let f = BoxQp::objective(n, &qp.h, &c, &u, &mut hu);
+            let mut g = 0.0;
+            for i in 0..n {
+                let row: f64 = (0..n).map(|j| h[i * n + j] * u[j]).sum();
+                assert_eq!(hu[i].to_bits(), row.to_bits(), "trial {trial}, row {i}");
+                g += u[i] * (0.5 * row + c[i]);
+            }
+            assert_eq!(f.to_bits(), g.to_bits(), "trial {trial}");
+        }
+    }
+
+    #[test]
+    fn the_baseline_build_gives_the_same_bits() {
+        // `solve` (AVX2 where the CPU has it) against the body compiled for the baseline target.
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for trial in 0..100 {
+            let n = 1 + trial % 35;
+            let (h, c, lo, hi) = random_problem(&mut rng, n);
+            let (mut a, mut b) = (BoxQp::new(n, h.clone()), BoxQp::new(n, h));
+            let (mut u, mut w) = (vec![0.0; n], vec![0.0; n]);
+            let ra = a.solve(&c, &lo, &hi, &mut u, TIGHT);
+            let hb = std::mem::take(&mut b.h);
+            let rb = b.solve_with(&hb, &c, &lo, &hi, &mut w, TIGHT);
+            assert_eq!(ra, rb, "trial {trial}");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&u), bits(&w), "trial {trial}");
+        }
+    }
 
     #[test]
     fn matches_the_enumerated_active_sets() {
