@@ -47,9 +47,20 @@ pub(crate) struct Settings {
     pub tolerance: f64,
 }
 
+/// One solve's data besides the Hessian: `c`, the bounds, the stopping rules.
+#[derive(Clone, Copy)]
+struct Problem<'a> {
+    c: &'a [f64],
+    lo: &'a [f64],
+    hi: &'a [f64],
+    settings: Settings,
+}
+
 impl BoxQp {
-    /// The solver of problems with the Hessian `h` (row-major `n × n`, symmetric positive definite).
+    /// The solver of problems with the Hessian `h` (row-major `n × n`, symmetric positive definite)
+    /// of at least one variable.
     pub fn new(n: usize, h: Vec<f64>) -> Self {
+        assert!(n > 0, "a QP of no variables");
         assert_eq!(
             h.len(),
             n * n,
@@ -108,15 +119,21 @@ impl BoxQp {
     ) -> Result<usize, QpFailure> {
         // Lent to the iteration, which borrows the workspace mutably (taking a Vec allocates nothing).
         let h = std::mem::take(&mut self.h);
+        let problem = Problem {
+            c,
+            lo,
+            hi,
+            settings,
+        };
         #[cfg(target_arch = "x86_64")]
         let result = if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { self.solve_avx2(&h, c, lo, hi, u, settings) }
+            unsafe { self.solve_avx2(&h, problem, u) }
         } else {
-            self.solve_with(&h, c, lo, hi, u, settings)
+            self.solve_with(&h, problem, u)
         };
         #[cfg(not(target_arch = "x86_64"))]
-        let result = self.solve_with(&h, c, lo, hi, u, settings);
+        let result = self.solve_with(&h, problem, u);
         self.h = h;
         result
     }
@@ -125,28 +142,18 @@ impl BoxQp {
     /// multiply–add, and Rust does not reorder floating-point operations).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn solve_avx2(
-        &mut self,
-        h: &[f64],
-        c: &[f64],
-        lo: &[f64],
-        hi: &[f64],
-        u: &mut [f64],
-        settings: Settings,
-    ) -> Result<usize, QpFailure> {
-        self.solve_with(h, c, lo, hi, u, settings)
+    fn solve_avx2(&mut self, h: &[f64], p: Problem<'_>, u: &mut [f64]) -> Result<usize, QpFailure> {
+        self.solve_with(h, p, u)
     }
 
     #[inline(always)]
-    fn solve_with(
-        &mut self,
-        h: &[f64],
-        c: &[f64],
-        lo: &[f64],
-        hi: &[f64],
-        u: &mut [f64],
-        settings: Settings,
-    ) -> Result<usize, QpFailure> {
+    fn solve_with(&mut self, h: &[f64], p: Problem<'_>, u: &mut [f64]) -> Result<usize, QpFailure> {
+        let Problem {
+            c,
+            lo,
+            hi,
+            settings,
+        } = p;
         let n = self.n;
         debug_assert!(c.len() == n && lo.len() == n && hi.len() == n);
         if lo
@@ -206,9 +213,9 @@ impl BoxQp {
 
     /// The Cholesky factor `L` of `H_FF` (the free set `free`) into the leading `m × m` of `chol`,
     /// column by column (`L[a][b]` at `chol[b·n + a]`); remembered as the factor of that free set
-    /// when it succeeds. Every entry is `(H[a][b] − Σ_{k<b} L[a][k] L[b][k]) / L[b][b]`, its sum in
-    /// ascending `k` as a row-by-row factorisation makes it; a column's entries are independent
-    /// sums, computed side by side.
+    /// when it succeeds. Below the diagonal an entry is `(H[a][b] − Σ_{k<b} L[a][k] L[b][k]) /
+    /// L[b][b]`, on it the square root of that sum, each sum in ascending `k` as a row-by-row
+    /// factorisation forms it; a column's entries are independent sums, computed side by side.
     #[inline(always)]
     fn factor(&mut self, h: &[f64]) -> Result<(), QpFailure> {
         let n = self.n;
@@ -355,6 +362,14 @@ mod tests {
         (h, c, lo, hi)
     }
 
+    /// A Hessian not quite symmetric, as one summed in floating point may be (a transposed
+    /// product or factor would show), and a linear term.
+    fn not_quite_symmetric(rng: &mut ChaCha8Rng, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let (mut h, c, _, _) = random_problem(rng, n);
+        h.iter_mut().for_each(|x| *x += rng.gen_range(-1e-3..1e-3));
+        (h, c)
+    }
+
     /// Settings of the tests that compare solutions.
     const TIGHT: Settings = Settings {
         max_iterations: 50,
@@ -368,10 +383,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for trial in 0..200 {
             let n = 1 + trial % 40;
-            let (mut h, c, _, _) = random_problem(&mut rng, n);
-            // Not quite symmetric, as a Hessian summed in floating point may be: a transposed
-            // product would show.
-            h.iter_mut().for_each(|x| *x += rng.gen_range(-1e-3..1e-3));
+            let (mut h, c) = not_quite_symmetric(&mut rng, n);
             let mut u: Vec<f64> = (0..n).map(|_| rng.gen_range(-1e3..1e3)).collect();
             if trial % 4 == 0 {
                 // Zero products of either sign.
@@ -391,9 +403,85 @@ mod tests {
         }
     }
 
+    /// The Newton step on the free set `free` as the row-by-row Cholesky factor and substitutions
+    /// computed it (row-major `h`), or `None` at a non-positive pivot: the reference of the
+    /// column-oriented factor.
+    fn row_by_row_step(n: usize, h: &[f64], free: &[usize], grad: &[f64]) -> Option<Vec<f64>> {
+        let m = free.len();
+        let mut l = vec![0.0; m * m];
+        for a in 0..m {
+            for b in 0..=a {
+                let mut s = h[free[a] * n + free[b]];
+                for k in 0..b {
+                    s -= l[a * m + k] * l[b * m + k];
+                }
+                if a == b {
+                    if s.is_nan() || s <= 0.0 {
+                        return None;
+                    }
+                    l[a * m + a] = s.sqrt();
+                } else {
+                    l[a * m + b] = s / l[b * m + b];
+                }
+            }
+        }
+        let mut x = vec![0.0; m];
+        for a in 0..m {
+            let mut s = -grad[free[a]];
+            for k in 0..a {
+                s -= l[a * m + k] * x[k];
+            }
+            x[a] = s / l[a * m + a];
+        }
+        for a in (0..m).rev() {
+            let mut s = x[a];
+            for k in a + 1..m {
+                s -= l[k * m + a] * x[k];
+            }
+            x[a] = s / l[a * m + a];
+        }
+        let mut step = vec![0.0; n];
+        for (a, &f) in free.iter().enumerate() {
+            step[f] = x[a];
+        }
+        Some(step)
+    }
+
+    #[test]
+    fn the_newton_step_is_the_row_by_row_factors_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for trial in 0..300 {
+            let n = 1 + trial % 33;
+            let (mut h, _) = not_quite_symmetric(&mut rng, n);
+            if trial % 10 == 0 {
+                // Indefinite: both must refuse it.
+                let i = rng.gen_range(0..n);
+                h[i * n + i] = -1.0;
+            }
+            let free: Vec<usize> = (0..n).filter(|_| rng.gen_bool(0.7)).collect();
+            let grad: Vec<f64> = (0..n).map(|_| rng.gen_range(-5.0..5.0)).collect();
+            let mut qp = BoxQp::new(n, h.clone());
+            qp.free = free.clone();
+            qp.grad = grad.clone();
+            let hc = std::mem::take(&mut qp.h);
+            let ours = qp.newton_step(&hc).ok().map(|()| qp.step.clone());
+            let reference = row_by_row_step(n, &h, &free, &grad);
+            let bits = |v: &Option<Vec<f64>>| {
+                v.as_ref()
+                    .map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+            };
+            assert_eq!(
+                bits(&ours),
+                bits(&reference),
+                "trial {trial}, free {free:?}"
+            );
+        }
+    }
+
     #[test]
     fn the_baseline_build_gives_the_same_bits() {
-        // `solve` (AVX2 where the CPU has it) against the body compiled for the baseline target.
+        // `solve` (AVX2 where the CPU has it) against the body compiled for the baseline target;
+        // on a CPU without AVX2 both are the baseline build and only the other tests speak.
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         for trial in 0..100 {
             let n = 1 + trial % 35;
@@ -402,7 +490,13 @@ mod tests {
             let (mut u, mut w) = (vec![0.0; n], vec![0.0; n]);
             let ra = a.solve(&c, &lo, &hi, &mut u, TIGHT);
             let hb = std::mem::take(&mut b.h);
-            let rb = b.solve_with(&hb, &c, &lo, &hi, &mut w, TIGHT);
+            let p = Problem {
+                c: &c,
+                lo: &lo,
+                hi: &hi,
+                settings: TIGHT,
+            };
+            let rb = b.solve_with(&hb, p, &mut w);
             assert_eq!(ra, rb, "trial {trial}");
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&u), bits(&w), "trial {trial}");
