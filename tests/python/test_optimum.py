@@ -487,13 +487,16 @@ def test_the_evaluator_gives_what_a_call_gives_and_refuses_sparse_outputs():
 
 
 def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_dir):
-    """CI size: the optimum matrix's quick runs, then the ceiling's, with its checks."""
+    """CI size: the optimum matrix's quick run on the road of the horizon study, then the
+    ceiling's, with its checks (`validation/run --quick` runs every road)."""
     from mrseat.optimum import ceiling_matrix, matrix
 
     optimum = tmp_path / "optimum"
+    only = ["--roads", ceiling_matrix.HORIZON_ROAD]
     assert (
         matrix.main(
             ["--dist", str(dist_dir), "--out", str(optimum), "--quick", "--seeds", "0"]
+            + only
         )
         == 0
     )
@@ -508,13 +511,16 @@ def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_d
             str(out),
             "--quick",
         ]
+        + only
     )
     summary = json.loads((out / "ceiling.json").read_text())
     assert code == 0, summary["failures"]
-    assert set(summary["roads"]) == set(matrix.ROADS)
+    assert list(summary["roads"]) == only[1:]
     for road in summary["roads"].values():
         previews = sorted(r["preview"] for r in road["runs"] if r["horizon"] == 0.1)
         assert previews == list(ceiling_matrix.PREVIEWS)
+        horizons = [r["horizon"] for r in road["runs"] if r["horizon"] != 0.1]
+        assert horizons == list(ceiling_matrix.QUICK["horizons"])
         for run in road["runs"]:
             assert np.isfinite(run["gap_share"])
             assert run["fmu_replay"] >= road["optimum"]

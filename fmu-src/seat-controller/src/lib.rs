@@ -42,6 +42,8 @@ mod laws;
 mod leso;
 mod limiter;
 mod params;
+#[cfg(feature = "qp-bench")]
+pub mod qp_record;
 mod root;
 mod sensing;
 mod strategy;

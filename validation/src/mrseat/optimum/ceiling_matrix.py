@@ -1,6 +1,7 @@
 """``python -m mrseat.optimum.ceiling_matrix --dist dist --optimum DIR --out DIR [--quick]
-[--full] [--jobs N]``: the causal ceiling (`ceiling.solve_causal`) on the optimum's roads at its
-first seed, beside the full optimum and the best constant current on the same span.
+[--full] [--roads ROAD...] [--jobs N]``: the causal ceiling (`ceiling.solve_causal`) on the
+optimum's roads (``--roads``: those of them) at its first seed, beside the full optimum and the
+best constant current on the same span.
 
 Every road: the preview ``P`` = 0, 50, 100 and 200 ms at the horizon ``H`` = 0.3 s; the horizon
 0.6 and 1 s at ``P`` = 0 on the 1 m/s random road (``--full``: on every road). The road is the
@@ -63,12 +64,16 @@ class Run:
 
 
 def plan(
-    seed: int, full: bool, horizon: float = HORIZON, horizons=HORIZONS
+    seed: int,
+    full: bool,
+    horizon: float = HORIZON,
+    horizons=HORIZONS,
+    roads: Sequence[str] = ROADS,
 ) -> list[Run]:
-    out = [Run(r, seed, p, horizon) for r in ROADS for p in PREVIEWS]
+    out = [Run(r, seed, p, horizon) for r in roads for p in PREVIEWS]
     out += [
         Run(r, seed, 0.0, h)
-        for r in ROADS
+        for r in roads
         if full or r == HORIZON_ROAD
         for h in horizons
     ]
@@ -191,15 +196,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument(
         "--full", action="store_true", help="the horizon study on every road"
     )
+    p.add_argument("--roads", nargs="+", choices=ROADS, default=ROADS)
     p.add_argument("--jobs", type=int, default=2)
     a = p.parse_args(argv)
     start = time.perf_counter()
     if a.quick:
         span, drop, jit = QUICK["span"], QUICK["drop"], QUICK["jit"]
-        runs = plan(a.seed, a.full, QUICK["horizon"], QUICK["horizons"])
+        runs = plan(a.seed, a.full, QUICK["horizon"], QUICK["horizons"], a.roads)
     else:
         span, drop, jit = SPAN, DROP, True
-        runs = plan(a.seed, a.full)
+        runs = plan(a.seed, a.full, roads=a.roads)
     a.out.mkdir(parents=True, exist_ok=True)
     records = {}
     longest_first = sorted(runs, key=lambda r: -r.horizon)
@@ -220,7 +226,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         }
         refs = {
             road: pool.submit(references, road, a.seed, a.optimum, a.dist, span, drop)
-            for road in ROADS
+            for road in a.roads
         }
         for future in as_completed(futures):
             r = future.result()

@@ -22,7 +22,7 @@
 
 mod estimator;
 mod model;
-mod qp;
+pub(crate) mod qp;
 
 use anfis::Anfis;
 use nalgebra::DMatrix;
@@ -506,6 +506,15 @@ impl Mpc {
         };
         for _ in 0..2 {
             self.bands(s, s0);
+            #[cfg(feature = "qp-bench")]
+            crate::qp_record::note(
+                &self.qp,
+                &self.linear,
+                &self.lo,
+                &self.hi,
+                &self.plan,
+                settings,
+            );
             self.qp
                 .solve(&self.linear, &self.lo, &self.hi, &mut self.plan, settings)
                 .map_err(|e| match e {

@@ -8,7 +8,7 @@
 
 /// Why a solve did not return a solution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum QpFailure {
+pub enum QpFailure {
     /// The iteration cap was reached before the projected gradient vanished.
     IterationCap,
     /// A non-finite number or a non-positive pivot (the reduced Hessian not positive definite).
@@ -19,7 +19,7 @@ pub(crate) enum QpFailure {
 
 /// The solver with its workspace for problems of `n` variables.
 #[derive(Clone, Debug)]
-pub(crate) struct BoxQp {
+pub struct BoxQp {
     n: usize,
     /// `H`, column-major `n × n` (its product with a vector runs down the columns: `n` independent
     /// sums, each in the order of a row-by-row dot product, so the same numbers, vectorised).
@@ -41,7 +41,7 @@ pub(crate) struct BoxQp {
 
 /// Stopping rules.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Settings {
+pub struct Settings {
     pub max_iterations: usize,
     /// Stop when the projected gradient's largest entry is at most this (in `c`'s units).
     pub tolerance: f64,
@@ -100,6 +100,13 @@ impl BoxQp {
             f += u[i] * (0.5 * hu[i] + c[i]);
         }
         f
+    }
+
+    /// `H`, row-major (what [`BoxQp::new`] was given).
+    #[cfg(feature = "qp-bench")]
+    pub fn hessian(&self) -> Vec<f64> {
+        let n = self.n;
+        (0..n * n).map(|k| self.h[(k % n) * n + k / n]).collect()
     }
 
     /// The diagonal of `H`.

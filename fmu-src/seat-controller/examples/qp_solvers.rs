@@ -1,0 +1,327 @@
+//! The `mpc` law's QP solver (projected Newton, `laws/mpc/qp.rs`) against `clarabel` (a pure-Rust
+//! interior-point conic solver) on the very QPs the law solves in closed loop: the tuned `mpc`
+//! with ideal sensing on the 3-DOF plant, the damper model and ISO 8608 class-D roads at 1 and
+//! 2 m/s (seed 0), every solve recorded with its warm start (feature `qp-bench`).
+//!
+//! `cargo run --release -p seat-controller --features qp-bench --example qp_solvers [-- --quick]`
+//!
+//! Each recorded QP is solved by both, in turn (the order alternating), each as the law would use
+//! it: ours from the recorded warm start with the law's stopping rule; clarabel persistent (built
+//! once on the Hessian and `[I; −I]`, then `q` and `b` updated per solve; an interior-point method
+//! has no warm start) at its default tolerances. Printed: time per solve (median, mean, 99th
+//! percentile, largest), allocations per solve, iterations, and how far the answers are apart.
+//! Fails (non-zero exit) when either solver does not solve a QP or when our objective is above
+//! clarabel's by more than 1e-6 of the objective's scale.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
+    SolverStatus,
+};
+use mr_damper::{MrDamper, SolverSettings};
+use seat_cab::{Plant, Road, RoadSpec};
+use seat_controller::qp_record::{self, BoxQp, Instance, Record};
+use seat_controller::{ControllerParams, Measurements, Preset, SeatController, Strategy};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::error::Error;
+use std::hint::black_box;
+use std::time::Instant;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// The system allocator, counting the current thread's allocations.
+struct Counting;
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `alloc` above, i.e. from the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+const H: f64 = 1e-3;
+
+/// The law's QPs over `duration` seconds of a class-D road at `speed`.
+fn record(speed: f64, duration: f64) -> Result<Record, Box<dyn Error>> {
+    let p = ControllerParams::with(Preset::Tuned, Strategy::Mpc);
+    let mut controller = SeatController::new(p, None)?;
+    let mut plant = Plant::new(p.plant)?;
+    let mut damper = MrDamper::new(p.damper, SolverSettings::default())?;
+    let road = Road::generate(&RoadSpec {
+        class: 4,
+        speed,
+        seed: 0,
+        duration: duration + 2.0 * H,
+        rate: 1000.0,
+        bump: None,
+    })?;
+    damper.initialize(plant.stroke(), 0.0);
+    qp_record::start();
+    let steps = (duration / H).round() as usize;
+    for k in 0..steps {
+        let x = plant.state().x;
+        let acc = plant.accelerations();
+        let m = Measurements {
+            seat_displacement: x[1],
+            seat_velocity: x[4],
+            seat_acceleration: acc[1],
+            stroke: plant.stroke(),
+            stroke_velocity: plant.stroke_velocity(),
+            cab_acceleration: acc[2],
+        };
+        let current = controller.step(&m, H)?.current;
+        let (x, v) = (plant.stroke(), plant.stroke_velocity());
+        damper.step(x, v, current, H)?;
+        let force = damper.force(x, v, current);
+        let t = k as f64 * H;
+        let z0 = |t: f64| road.at(t).ok_or("the road ended");
+        plant.step(force, z0(t)?, z0(t + H)?, H);
+    }
+    Ok(qp_record::take().expect("recording was started"))
+}
+
+/// `½ uᵀHu + cᵀu` (`h` row-major), the same sum for both solvers' answers.
+fn objective(h: &[f64], c: &[f64], u: &[f64]) -> f64 {
+    let n = c.len();
+    (0..n)
+        .map(|i| {
+            let hu: f64 = (0..n).map(|j| h[i * n + j] * u[j]).sum();
+            u[i] * (0.5 * hu + c[i])
+        })
+        .sum()
+}
+
+/// One solver's figures over all QPs.
+struct Tally {
+    nanos: Vec<f64>,
+    allocations: usize,
+    iterations: usize,
+    /// Over the QPs: the largest excess of our objective over this solver's (of the objective's
+    /// scale) and the largest difference of the answers (of the largest bound).
+    our_excess: f64,
+    difference: f64,
+}
+
+impl Tally {
+    fn new() -> Self {
+        Tally {
+            nanos: Vec::new(),
+            allocations: 0,
+            iterations: 0,
+            our_excess: f64::NEG_INFINITY,
+            difference: 0.0,
+        }
+    }
+
+    fn median(&self) -> f64 {
+        let mut v = self.nanos.clone();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    }
+
+    fn mean(&self) -> f64 {
+        self.nanos.iter().sum::<f64>() / self.nanos.len() as f64
+    }
+
+    fn row(&self, name: &str) {
+        let mut v = self.nanos.clone();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let q = |f: f64| v[((n - 1) as f64 * f).round() as usize] / 1e3;
+        println!(
+            "{name:<34} {:>8.2} {:>8.2} {:>8.2} {:>9.1} {:>8.2} {:>8.2}",
+            q(0.5),
+            self.mean() / 1e3,
+            q(0.99),
+            q(1.0),
+            self.allocations as f64 / n as f64,
+            self.iterations as f64 / n as f64,
+        );
+    }
+}
+
+/// A persistent clarabel solver of `min ½ uᵀHu + cᵀu, lo ≤ u ≤ hi` for one Hessian.
+struct Clarabel {
+    solver: DefaultSolver<f64>,
+    b: Vec<f64>,
+}
+
+impl Clarabel {
+    /// At clarabel's default tolerances scaled by `loosen`.
+    fn new(h: &[f64], n: usize, loosen: f64) -> Result<Self, Box<dyn Error>> {
+        // The upper triangle of H by columns, every entry kept (data updates need the pattern).
+        let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+        for j in 0..n {
+            for i in 0..=j {
+                rowval.push(i);
+                nzval.push(h[i * n + j]);
+            }
+            colptr.push(rowval.len());
+        }
+        let p = CscMatrix::new(n, n, colptr, rowval, nzval);
+        // u + s = hi and −u + s = −lo, s ≥ 0.
+        let a = CscMatrix::new(
+            2 * n,
+            n,
+            (0..=n).map(|j| 2 * j).collect(),
+            (0..n).flat_map(|j| [j, n + j]).collect(),
+            (0..n).flat_map(|_| [1.0, -1.0]).collect(),
+        );
+        let d = DefaultSettings::<f64>::default();
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .tol_gap_abs(d.tol_gap_abs * loosen)
+            .tol_gap_rel(d.tol_gap_rel * loosen)
+            .tol_feas(d.tol_feas * loosen)
+            .tol_ktratio(d.tol_ktratio * loosen)
+            .build()?;
+        let b = vec![0.0; 2 * n];
+        let solver = DefaultSolver::new(
+            &p,
+            &vec![0.0; n],
+            &a,
+            &b,
+            &[NonnegativeConeT(2 * n)],
+            settings,
+        )?;
+        Ok(Clarabel { solver, b })
+    }
+
+    fn solve(&mut self, q: &Instance, u: &mut [f64]) -> Result<usize, String> {
+        let n = q.c.len();
+        self.b[..n].copy_from_slice(&q.hi);
+        for (b, lo) in self.b[n..].iter_mut().zip(&q.lo) {
+            *b = -lo;
+        }
+        self.solver.update_q(&q.c).map_err(|e| e.to_string())?;
+        self.solver.update_b(&self.b).map_err(|e| e.to_string())?;
+        self.solver.solve();
+        let solution = &self.solver.solution;
+        match solution.status {
+            SolverStatus::Solved => {
+                u.copy_from_slice(&solution.x);
+                Ok(solution.iterations as usize)
+            }
+            status => Err(format!("{status:?}")),
+        }
+    }
+}
+
+/// The solvers compared, each with the Hessians of the recording.
+enum Solver {
+    Ours(Vec<BoxQp>),
+    Clarabel(Vec<Clarabel>),
+}
+
+impl Solver {
+    fn solve(&mut self, q: &Instance, u: &mut [f64]) -> Result<usize, String> {
+        match self {
+            Solver::Ours(qp) => {
+                u.copy_from_slice(&q.warm);
+                qp[q.hessian]
+                    .solve(&q.c, &q.lo, &q.hi, u, q.settings)
+                    .map_err(|e| format!("{e:?}"))
+            }
+            Solver::Clarabel(c) => c[q.hessian].solve(q, u),
+        }
+    }
+}
+
+const NAMES: [&str; 3] = [
+    "projected Newton (ours)",
+    "clarabel 0.11",
+    "clarabel 0.11, tolerances x100",
+];
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let duration = if quick { 1.0 } else { 20.0 };
+    let mut tallies: Vec<Tally> = NAMES.iter().map(|_| Tally::new()).collect();
+    let (mut count, mut size) = (0, 0);
+    for speed in [1.0, 2.0] {
+        let record = record(speed, duration)?;
+        let (hessians, instances) = (&record.hessians, &record.instances);
+        let n = instances.first().ok_or("the law solved no QP")?.c.len();
+        size = n;
+        let clarabel = |loosen| -> Result<Solver, Box<dyn Error>> {
+            let solvers = hessians.iter().map(|h| Clarabel::new(h, n, loosen));
+            Ok(Solver::Clarabel(solvers.collect::<Result<_, _>>()?))
+        };
+        let mut solvers = [
+            Solver::Ours(hessians.iter().map(|h| BoxQp::new(n, h.clone())).collect()),
+            clarabel(1.0)?,
+            clarabel(100.0)?,
+        ];
+        let mut answers = vec![vec![0.0; n]; solvers.len()];
+        for (k, q) in instances.iter().enumerate() {
+            // Each in turn, the order rotating from one QP to the next.
+            for r in 0..solvers.len() {
+                let s = (k + r) % solvers.len();
+                let tally = &mut tallies[s];
+                let before = ALLOCATIONS.with(Cell::get);
+                let start = Instant::now();
+                let iterations = black_box(solvers[s].solve(q, &mut answers[s]));
+                tally.nanos.push(start.elapsed().as_nanos() as f64);
+                tally.allocations += ALLOCATIONS.with(Cell::get) - before;
+                tally.iterations +=
+                    iterations.map_err(|e| format!("{}, QP {k} at {speed} m/s: {e}", NAMES[s]))?;
+            }
+            let h = &hessians[q.hessian];
+            let f_ours = objective(h, &q.c, &answers[0]);
+            // The objective's scale: its size at the bounds' largest force.
+            let force = q.lo.iter().chain(&q.hi).fold(0.0f64, |m, v| m.max(v.abs()));
+            let scale = (h[0] * force * force).max(f_ours.abs());
+            for (tally, u) in tallies.iter_mut().zip(&answers).skip(1) {
+                let excess = (f_ours - objective(h, &q.c, u)) / scale;
+                let difference = answers[0]
+                    .iter()
+                    .zip(u)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                tally.our_excess = tally.our_excess.max(excess);
+                tally.difference = tally.difference.max(difference / force);
+            }
+            count += 1;
+        }
+    }
+    println!(
+        "{count} QPs of the tuned mpc law ({size} variables), {duration} s each at 1 and 2 m/s, class D"
+    );
+    println!(
+        "solver                    µs per solve: median     mean      p99  largest   allocs    iters"
+    );
+    for (tally, name) in tallies.iter().zip(NAMES) {
+        tally.row(name);
+    }
+    let ours = &tallies[0];
+    for (tally, name) in tallies.iter().zip(NAMES).skip(1) {
+        println!(
+            "{name} / ours: median {:.1}x, mean {:.1}x; our objective minus its at most \
+             {:.1e} of the objective's scale, answers apart by at most {:.1e} of the largest bound",
+            tally.median() / ours.median(),
+            tally.mean() / ours.mean(),
+            tally.our_excess,
+            tally.difference,
+        );
+        if tally.our_excess > 1e-6 {
+            return Err(format!(
+                "our objective is above {name}'s by {:.2e}",
+                tally.our_excess
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
