@@ -488,7 +488,7 @@ def test_the_evaluator_gives_what_a_call_gives_and_refuses_sparse_outputs():
 
 def test_the_ceiling_matrix_checks_its_runs_against_the_optimum(tmp_path, dist_dir):
     """CI size: the optimum matrix's quick run on the road of the horizon study, then the
-    ceiling's, with its checks (`validation/run --quick` runs every road)."""
+    ceiling's, with its checks (every road: `validation/run --quick`, which `.ci/run` runs)."""
     from mrseat.optimum import ceiling_matrix, matrix
 
     optimum = tmp_path / "optimum"

@@ -199,6 +199,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--roads", nargs="+", choices=ROADS, default=ROADS)
     p.add_argument("--jobs", type=int, default=2)
     a = p.parse_args(argv)
+    a.roads = list(dict.fromkeys(a.roads))
     start = time.perf_counter()
     if a.quick:
         span, drop, jit = QUICK["span"], QUICK["drop"], QUICK["jit"]
