@@ -1,18 +1,20 @@
-//! The packed resources of an FMU: the files its table names from `models/`, the trained inverse
-//! models among them checked against their stamps (and trained with the default budget first when
-//! missing).
+//! The packed resources of an FMU: the files its table names from `models/`, the trained models
+//! among them (the inverses, `mpc_anfis`'s policy) checked against their stamps (and trained with
+//! the default budget first when missing).
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use damper_inverse::explicit_mpc::{self, DaggerPlan};
 use damper_inverse::stamp;
 use damper_inverse::training::{Plan, TRAINERS, execute, stem};
 
 use anfis::Trainer;
 
 /// The resource files `names` from `models`, training every missing model with
-/// [`Plan::default_budget`] first; a model whose stamp says it was produced for other damper
-/// parameters, data or file format is refused (`stamp::check`).
+/// [`Plan::default_budget`] (the policy: [`DaggerPlan::default_budget`]) first; a model whose
+/// stamp says it was produced for other damper parameters, data, teacher or file format is
+/// refused (`stamp::check`, `explicit_mpc::check`).
 pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
     let missing: Vec<Trainer> = TRAINERS
         .into_iter()
@@ -39,12 +41,22 @@ pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
             models,
         )?;
     }
+    let policy = explicit_mpc::MODEL_FILE;
+    if names.contains(&policy) && !models.join(policy).is_file() {
+        eprintln!(
+            "no trained {policy} in {}: training it with the default plan (`train mpc-anfis`)",
+            models.display()
+        );
+        explicit_mpc::train(&DaggerPlan::default_budget(), models)?;
+    }
     names
         .iter()
         .map(|n| {
             let path = models.join(n);
             if TRAINERS.iter().any(|&t| format!("{}.json", stem(t)) == *n) {
                 stamp::check(&path)?;
+            } else if *n == policy {
+                explicit_mpc::check(&path)?;
             }
             let bytes =
                 std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;

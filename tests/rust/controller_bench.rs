@@ -130,16 +130,20 @@ fn largest_step(c: &mut InstanceCS, vrs: &[u32; 6], samples: &[[f64; 5]]) -> f64
 fn main() {
     integration_tests::capture_logs();
     let import = integration_tests::import("SeatController");
-    let model_path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/icsa_anfis.json");
-    let model = anfis::file::load_expecting(&model_path, 4)
-        .unwrap_or_else(|e| {
+    // The model a strategy reads (an inverse, mpc_anfis's policy), as packed from models/.
+    let model_of = |s: Strategy| {
+        let file = (s.facts().model_file)(&ControllerParams::with(Preset::Tuned, s).in_use())?;
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../models")
+            .join(file);
+        let loaded = anfis::file::load_expecting(&path, s.model_inputs()).unwrap_or_else(|e| {
             panic!(
                 "{}: {e} (run cargo run --release -p export)",
-                model_path.display()
+                path.display()
             )
-        })
-        .model;
+        });
+        Some(loaded.model)
+    };
     let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
     let budget = glue::Budget::from_args(FULL);
     println!(
@@ -184,10 +188,7 @@ fn main() {
     // Each repetition runs every strategy once (direct, through the ABI and the same calls on the
     // floor, interleaved a chunk at a time; then a pass for the largest step), so that a slow spell
     // of the machine costs one repetition of several strategies, not every repetition of one.
-    let models: Vec<Option<anfis::Anfis>> = chosen
-        .iter()
-        .map(|s| s.uses_anfis().then(|| model.clone()))
-        .collect();
+    let models: Vec<Option<anfis::Anfis>> = chosen.iter().map(|&s| model_of(s)).collect();
     // Per strategy: the interleaved chunks, and the least and the most over the repetitions of a
     // repetition's largest step (a slow spell of the machine shows in the most: on the 2-core VM
     // the cheapest laws, ~0.3 µs a step, have had single steps of 100-300 µs).

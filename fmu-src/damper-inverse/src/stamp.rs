@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use crate::{Budget, DataConfig};
 use anyhow::{Context, Result, bail};
 use mr_damper::DamperParams;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -31,12 +32,12 @@ pub struct Producer {
 }
 
 #[derive(Debug, Serialize, Deserialize)]
-struct Stamp {
-    produced_by: Producer,
+struct Stamp<P> {
+    produced_by: P,
     hash: String,
 }
 
-fn digest(p: &Producer) -> Result<String> {
+fn digest<P: Serialize>(p: &P) -> Result<String> {
     let text = serde_json::to_string(p)?;
     let d = Sha256::digest(text.as_bytes());
     Ok(format!(
@@ -77,6 +78,11 @@ pub fn current(
 
 /// Write the stamp of `model`.
 pub fn write(model: &Path, producer: Producer) -> Result<()> {
+    write_record(model, producer)
+}
+
+/// Write the stamp of `model` with the record `producer` of what produced it (any model kind).
+pub fn write_record<P: Serialize>(model: &Path, producer: P) -> Result<()> {
     let stamp = Stamp {
         hash: digest(&producer)?,
         produced_by: producer,
@@ -89,27 +95,9 @@ pub fn write(model: &Path, producer: Producer) -> Result<()> {
 /// Check that `model` was produced by what the code would use now; the error names the file and
 /// every field that differs.
 pub fn check(model: &Path) -> Result<()> {
-    let path = path_of(model);
     let retrain = "retrain it: cargo run --release -p damper-inverse --bin train (or delete it to train with the default budget)";
-    let text = std::fs::read_to_string(&path).with_context(|| {
-        format!(
-            "{} has no readable stamp {}; {retrain}",
-            model.display(),
-            path.display()
-        )
-    })?;
-    let stamp: Stamp = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not a model stamp; {retrain}", path.display()))?;
-    if digest(&stamp.produced_by)? != stamp.hash {
-        bail!(
-            "{}: the stamp's hash does not match its content (edited?); {retrain}",
-            path.display()
-        );
-    }
-    let found = &stamp.produced_by;
-    let loaded = anfis::file::load(model).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let want = Producer {
-        model_hash: loaded.hash,
+    check_record(model, retrain, |found: &Producer, model_hash| Producer {
+        model_hash,
         data: DataConfig::paper(found.data.seed),
         ..current(
             String::new(),
@@ -120,7 +108,36 @@ pub fn check(model: &Path) -> Result<()> {
             found.budget,
             found.early_stop,
         )
-    };
+    })
+}
+
+/// Check `model`'s stamp (a record of type `P`) against `want(found, hash)`: the record the code
+/// would write now for the stamped one `found` and the model's content hash `hash`. The error
+/// names the file and every field that differs, and ends with `retrain`.
+pub fn check_record<P: Serialize + DeserializeOwned>(
+    model: &Path,
+    retrain: &str,
+    want: impl FnOnce(&P, String) -> P,
+) -> Result<()> {
+    let path = path_of(model);
+    let text = std::fs::read_to_string(&path).with_context(|| {
+        format!(
+            "{} has no readable stamp {}; {retrain}",
+            model.display(),
+            path.display()
+        )
+    })?;
+    let stamp: Stamp<P> = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a model stamp; {retrain}", path.display()))?;
+    if digest(&stamp.produced_by)? != stamp.hash {
+        bail!(
+            "{}: the stamp's hash does not match its content (edited?); {retrain}",
+            path.display()
+        );
+    }
+    let found = &stamp.produced_by;
+    let loaded = anfis::file::load(model).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let want = want(found, loaded.hash);
     let (a, b) = (serde_json::to_value(&want)?, serde_json::to_value(found)?);
     let differs: Vec<String> = a
         .as_object()
@@ -187,7 +204,7 @@ mod tests {
 
     fn edit(path: &Path, f: impl FnOnce(&mut Producer)) {
         let stamp_path = path_of(path);
-        let mut s: Stamp =
+        let mut s: Stamp<Producer> =
             serde_json::from_str(&std::fs::read_to_string(&stamp_path).unwrap()).unwrap();
         f(&mut s.produced_by);
         write(path, s.produced_by).unwrap();

@@ -302,7 +302,7 @@ fn table() -> Table {
         vars.push(v);
     }
     let inverse = fmi2_slave::table::string("inverse_model")
-        .describe("Inverse model of a strategy that reads one: empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json in resources/); else a file name in resources/ or an absolute path")
+        .describe("ANFIS model of a strategy that reads one (an inverse; for mpc_anfis its policy): empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json, mpc_anfis.json in resources/); else a file name in resources/ or an absolute path")
         .fixed_parameter()
         .start_string("");
     let inverse_model = next[BaseType::String as usize] as usize;
@@ -442,7 +442,7 @@ impl ControllerFmu {
         let in_use = p.in_use();
         let inverse = match model_path(&in_use, inverse_model(v), resources)? {
             Some(path) => Some(
-                anfis::file::load_expecting(&path, seat_controller::INVERSE_INPUTS)
+                anfis::file::load_expecting(&path, in_use.strategy.model_inputs())
                     .map_err(|e| {
                         ConfigError::variable("inverse_model", format!("{}: {e}", path.display()))
                     })?
@@ -710,7 +710,12 @@ mod tests {
         );
         assert_eq!(
             model_files(),
-            ["anfis.json", "csa_anfis.json", "icsa_anfis.json"]
+            [
+                "anfis.json",
+                "csa_anfis.json",
+                "icsa_anfis.json",
+                "mpc_anfis.json"
+            ]
         );
     }
 }

@@ -21,10 +21,10 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT,
     SolverStatus,
 };
-use mr_damper::{MrDamper, SolverSettings};
-use seat_cab::{Plant, Road, RoadSpec};
+use seat_cab::{Road, RoadSpec};
 use seat_controller::qp_record::{self, BoxQp, Instance, Record};
-use seat_controller::{ControllerParams, Measurements, Preset, SeatController, Strategy};
+use seat_controller::teacher;
+use seat_controller::{ControllerParams, Preset, SeatController, Strategy};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::error::Error;
@@ -59,8 +59,6 @@ const H: f64 = 1e-3;
 fn record(speed: f64, duration: f64) -> Result<Record, Box<dyn Error>> {
     let p = ControllerParams::with(Preset::Tuned, Strategy::Mpc);
     let mut controller = SeatController::new(p, None)?;
-    let mut plant = Plant::new(p.plant)?;
-    let mut damper = MrDamper::new(p.damper, SolverSettings::default())?;
     let road = Road::generate(&RoadSpec {
         class: 4,
         speed,
@@ -69,28 +67,8 @@ fn record(speed: f64, duration: f64) -> Result<Record, Box<dyn Error>> {
         rate: 1000.0,
         bump: None,
     })?;
-    damper.initialize(plant.stroke(), 0.0);
     qp_record::start();
-    let steps = (duration / H).round() as usize;
-    for k in 0..steps {
-        let x = plant.state().x;
-        let acc = plant.accelerations();
-        let m = Measurements {
-            seat_displacement: x[1],
-            seat_velocity: x[4],
-            seat_acceleration: acc[1],
-            stroke: plant.stroke(),
-            stroke_velocity: plant.stroke_velocity(),
-            cab_acceleration: acc[2],
-        };
-        let current = controller.step(&m, H)?.current;
-        let (x, v) = (plant.stroke(), plant.stroke_velocity());
-        damper.step(x, v, current, H)?;
-        let force = damper.force(x, v, current);
-        let t = k as f64 * H;
-        let z0 = |t: f64| road.at(t).ok_or("the road ended");
-        plant.step(force, z0(t)?, z0(t + H)?, H);
-    }
+    teacher::closed_loop(&mut controller, &road, duration, H)?;
     Ok(qp_record::take().expect("recording was started"))
 }
 

@@ -160,14 +160,19 @@ pub struct SeatController {
 impl SeatController {
     /// A controller at rest with the parameters `written` (the preset applied, [`ControllerParams::in_use`]).
     /// `inverse` is the ANFIS model of a strategy that reads one (required there, ignored
-    /// otherwise); it must have 4 inputs.
+    /// otherwise) with the strategy's [`crate::Strategy::model_inputs`]: an inverse's 4, for
+    /// `mpc_anfis` its policy of the 6 plant states.
     pub fn new(written: ControllerParams, inverse: Option<Anfis>) -> Result<Self, ControllerError> {
         let params = written.in_use();
         params.validate()?;
         if let Some(model) = &inverse {
             let found = model.structure().n_inputs();
-            if found != crate::INVERSE_INPUTS {
-                return Err(ControllerError::InverseInputs { found });
+            if found != params.strategy.model_inputs() {
+                return Err(if params.strategy == crate::Strategy::MpcAnfis {
+                    ControllerError::PolicyInputs { found }
+                } else {
+                    ControllerError::InverseInputs { found }
+                });
             }
         }
         let law = (params.strategy.facts().build)(&params, inverse)?;

@@ -22,6 +22,17 @@ pub enum ControllerError {
         "the ANFIS inverse model has {found} inputs; the controller feeds 4 (stroke [m], stroke velocity [m/s], force [N], previous current [A])"
     )]
     InverseInputs { found: usize },
+    /// Strategy `mpc_anfis`'s policy does not have the 6 inputs of the plant state.
+    #[error(
+        "the ANFIS policy model (mpc_anfis) has {found} inputs; the controller feeds the 6 plant states (z_b - z_s, x, z_c - z_0 [m], dz_b/dt, dz_s/dt, dz_c/dt [m/s])"
+    )]
+    PolicyInputs { found: usize },
+    /// A strategy that reads an ANFIS model other than an inverse was chosen but none given.
+    #[error("strategy {strategy:?} needs its ANFIS model ({file}), but none was given")]
+    MissingModel {
+        strategy: crate::Strategy,
+        file: &'static str,
+    },
 }
 
 /// [`crate::SeatController::step`] refused the call; the controller is unchanged.

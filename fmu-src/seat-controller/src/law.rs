@@ -80,6 +80,8 @@ pub enum Fallback {
     Numerical,
     /// The law's QP had a lower bound above its upper bound.
     Infeasible,
+    /// The law's model gave a non-finite output.
+    NonFiniteOutput,
 }
 
 impl std::fmt::Display for Fallback {
@@ -89,6 +91,7 @@ impl std::fmt::Display for Fallback {
             Fallback::IterationCap => "its QP reached the iteration cap",
             Fallback::Numerical => "its QP met a non-finite number or a non-positive pivot",
             Fallback::Infeasible => "its QP's bounds cross",
+            Fallback::NonFiniteOutput => "its model's output is not finite",
         })
     }
 }

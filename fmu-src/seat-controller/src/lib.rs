@@ -47,6 +47,8 @@ pub mod qp_record;
 mod root;
 mod sensing;
 mod strategy;
+#[cfg(feature = "teacher")]
+pub mod teacher;
 
 pub use controller::{ControllerState, Measurements, Output, SeatController};
 pub use law::Fallback;
@@ -55,6 +57,7 @@ pub use law::Fallback;
 pub const INVERSE_INPUTS: usize = 4;
 pub use choice::{Choice, Item};
 pub use error::{ControllerError, StateError, StepError, Warning};
+pub use laws::mpc::explicit::{POLICY_INPUTS, in_band, target as policy_target};
 pub use params::{
     ControllerParams, DEFAULT_STRATEGY, KalmanParams, Kind, LqrParams, Paper, Param, ParamError,
     Preset, ROWS, Reference, SENSOR_MODES, SensingParams, Sensors, TUNED, row,

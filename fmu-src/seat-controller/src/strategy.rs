@@ -127,6 +127,10 @@ strategies! {
     /// Model predictive control of the damper force on the 3-DOF plant.
     Mpc = 10, "mpc", "MPC", ModelBased, laws::mpc::model_file, laws::mpc::build,
         "Model predictive control of the damper force on the 3-DOF plant (Kalman-estimated state, road velocity predicted zero, the damper's force band as constraint), through the inverse of mpc_inverse";
+    /// The MPC made explicit: an ANFIS policy of the estimated plant state.
+    MpcAnfis = 11, "mpc_anfis", "MPC-ANFIS", ModelBased, laws::mpc::explicit::model_file,
+        laws::mpc::explicit::build,
+        "Explicit MPC: an ANFIS policy (mpc_anfis.json) of the Kalman-estimated plant state, trained on the MPC's decisions at the states it visits (DAgger), giving the force's place in the damper's band, through the exact inverse";
 }
 
 impl Strategy {
@@ -155,6 +159,15 @@ impl Strategy {
     /// Whether the current comes from an ANFIS inverse model of `resources/` (its model file).
     pub fn uses_anfis(self) -> bool {
         self.facts().family == Family::Adrc && self != Strategy::AdrcExact
+    }
+
+    /// The inputs of the ANFIS model the strategy reads: an inverse's 4, `mpc_anfis`'s policy's 6.
+    pub fn model_inputs(self) -> usize {
+        if self == Strategy::MpcAnfis {
+            crate::POLICY_INPUTS
+        } else {
+            crate::INVERSE_INPUTS
+        }
     }
 
     /// Whether the ADRC force demand drives the current.

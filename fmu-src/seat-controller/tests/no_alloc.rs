@@ -52,6 +52,26 @@ fn anfis() -> Anfis {
     Anfis::new(s, scaling, antecedents, consequents).unwrap()
 }
 
+/// A policy of `mpc_anfis` (the 6 plant states, 2 MFs each) with varying parameters.
+fn policy() -> Anfis {
+    let s = Structure::new(6, 2).unwrap();
+    let scaling = Scaling::new(vec![
+        InputRange {
+            min: -0.5,
+            max: 0.5
+        };
+        6
+    ]);
+    let mut antecedents: Vec<f64> = (0..s.n_mfs())
+        .map(|k| -5.0 + 10.0 * (k % 2) as f64)
+        .collect();
+    antecedents.extend((0..s.n_mfs()).map(|k| 4.0 + (k % 3) as f64));
+    let consequents = (0..s.n_consequents())
+        .map(|k| 0.05 * ((k % 9) as f64 - 4.0))
+        .collect();
+    Anfis::new(s, scaling, antecedents, consequents).unwrap()
+}
+
 #[test]
 fn step_does_not_allocate() {
     let realistic = SensingParams {
@@ -67,7 +87,12 @@ fn step_does_not_allocate() {
         ..ControllerParams::start()
     }]) {
         let strategy = p.strategy;
-        let mut c = SeatController::new(p, Some(anfis())).unwrap();
+        let model = if strategy == Strategy::MpcAnfis {
+            policy()
+        } else {
+            anfis()
+        };
+        let mut c = SeatController::new(p, Some(model)).unwrap();
         let before = ALLOCATIONS.with(Cell::get);
         let mut sum = 0.0;
         for k in 0..2000 {

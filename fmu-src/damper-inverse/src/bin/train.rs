@@ -3,13 +3,15 @@
 //! `export` puts into the controller FMU). Subcommands: `table2` runs the paper-scale Table 2
 //! protocol (its time estimate first), `combine` merges runs trained apart (`--only-run K`, the dask
 //! tasks of `python -m mrseat.table2_cluster`), `closed-loop` scores the models on the demands of an
-//! `adrc_exact` closed-loop run. Relative paths are taken from the workspace root.
+//! `adrc_exact` closed-loop run, `mpc-anfis` trains strategy mpc_anfis's policy (DAgger on the mpc
+//! law's decisions). Relative paths are taken from the workspace root.
 
 use std::path::PathBuf;
 
 use anfis::Trainer;
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand, ValueEnum};
+use damper_inverse::explicit_mpc::{self, DaggerPlan};
 use damper_inverse::training::{self, Plan};
 use damper_inverse::{Budget, closed_loop};
 
@@ -94,6 +96,15 @@ enum Command {
     /// The inverse models and baselines of `--models` on a closed-loop run table of strategy
     /// adrc_exact (its currents are the exact inverse of the demanded forces); writes
     /// `<models>/closed_loop.json`.
+    /// Strategy mpc_anfis's policy by DAgger on the tuned mpc law's decisions (ideal sensing,
+    /// class-D roads at 1 and 2 m/s): `<out>/mpc_anfis.json`, its stamp and history.
+    MpcAnfis {
+        #[arg(long, default_value = "models")]
+        out: PathBuf,
+        /// A small plan (one training road seed, 10 s roads, one round after the teacher's).
+        #[arg(long)]
+        quick: bool,
+    },
     ClosedLoop {
         /// Run table (CSV with stroke, stroke_velocity, force_demand, current, force).
         #[arg(long)]
@@ -183,6 +194,23 @@ fn main() -> Result<()> {
                 Which::All => training::TRAINERS.to_vec(),
             };
             run_plan(&plan(trainers, &cli.args)?, cli.args.out)
+        }
+        Some(Command::MpcAnfis { out, quick }) => {
+            let plan = if quick {
+                DaggerPlan::quick()
+            } else {
+                DaggerPlan::default_budget()
+            };
+            let out = absolute(out);
+            let h = explicit_mpc::train(&plan, &out)?;
+            println!(
+                "mpc_anfis: rms driver acceleration {:.4} m/s2 against the mpc teacher's {:.4} on the held-out roads ({:.0} s); wrote {}",
+                h.held_out_policy_rms,
+                h.held_out_teacher_rms,
+                h.seconds,
+                out.join(explicit_mpc::MODEL_FILE).display()
+            );
+            Ok(())
         }
         Some(Command::ClosedLoop {
             series,

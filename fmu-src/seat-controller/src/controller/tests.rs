@@ -11,7 +11,7 @@ use std::f64::consts::TAU;
 
 #[path = "../../support/random_anfis.rs"]
 mod support;
-use support::random_anfis;
+use support::{random_anfis, random_policy};
 
 /// The values of `preset` with strategy `strategy`, written as such (`preset = none`), so that a
 /// test's changes to them stick.
@@ -28,7 +28,12 @@ fn params(code: i32) -> ControllerParams {
 }
 
 fn controller(p: ControllerParams) -> SeatController {
-    SeatController::new(p, Some(random_anfis(1))).unwrap()
+    let model = if p.strategy == Strategy::MpcAnfis {
+        random_policy(1)
+    } else {
+        random_anfis(1)
+    };
+    SeatController::new(p, Some(model)).unwrap()
 }
 
 /// Seat and cab on sinusoids; the measurements at time `t`.

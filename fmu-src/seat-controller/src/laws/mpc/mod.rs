@@ -21,6 +21,8 @@
 //! Horizon one is clipped-optimal LQR on the plant (Giorgetti et al. 2006).
 
 mod estimator;
+pub(crate) mod explicit;
+mod filter;
 mod model;
 pub(crate) mod qp;
 
@@ -32,9 +34,9 @@ use crate::choice::{Choice, choice};
 use crate::error::ControllerError;
 use crate::law::{Decision, Fallback, Law, Memory, Situation};
 use crate::laws::adrc::Inverse;
-use crate::laws::on_off::{Motion, OnOff};
-use crate::params::{ControllerParams, Kind, Paper, Param, Sensors, real};
-use estimator::{Estimate, Measurement, first_guess};
+use crate::laws::on_off::OnOff;
+use crate::params::{ControllerParams, Kind, Paper, Param, real};
+use filter::{ESTIMATE_LEN, Filter};
 use model::{CAB_VELOCITY, DRIVER_VELOCITY, M6, PlantModel, SEAT_VELOCITY, STROKE, V6};
 use qp::{BoxQp, QpFailure, Settings};
 
@@ -99,6 +101,10 @@ impl MpcParams {
         max_iterations: 30,
     };
 }
+
+/// The estimated plant state `s` of module `model`.
+#[cfg(feature = "teacher")]
+pub(crate) type State = V6;
 
 /// The longest horizon in intervals (the memory holds the plan).
 pub(crate) const MAX_INTERVALS: usize = 100;
@@ -231,11 +237,8 @@ pub(crate) fn model_file(p: &ControllerParams) -> Option<&'static str> {
     }
 }
 
-/// Where the law keeps its state in its memory.
-const S: usize = 0;
-const P: usize = 6;
-const APPLIED: usize = 42;
-const PLAN: usize = 43;
+/// Where the law keeps its plan in its memory (after the estimate).
+const PLAN: usize = ESTIMATE_LEN;
 
 /// The condensed prediction over the horizon, built once.
 #[derive(Clone, Debug)]
@@ -354,20 +357,10 @@ fn riccati(phi: &M6, gamma: &V6, w: &M6, r: f64) -> Option<M6> {
     None
 }
 
-/// The step map and process noise of the Kalman filter for one communication step.
-#[derive(Clone, Debug)]
-struct StepMap {
-    h: f64,
-    phi: M6,
-    gamma: V6,
-    q: M6,
-}
-
 #[derive(Clone, Debug)]
 pub(crate) struct Mpc {
-    model: PlantModel,
+    filter: Filter,
     horizon: Horizon,
-    step: Option<StepMap>,
     qp: BoxQp,
     inverse: Inverse,
     fallback: OnOff,
@@ -382,9 +375,6 @@ pub(crate) fn build(
     p: &ControllerParams,
     model: Option<Anfis>,
 ) -> Result<Box<dyn Law>, ControllerError> {
-    let plant = PlantModel::new(&p.plant);
-    let (horizon, hessian) = Horizon::new(&plant, p)?;
-    let n = horizon.n;
     let model = if model_file(p).is_some() {
         Some(model.ok_or(ControllerError::MissingInverse {
             strategy: p.strategy,
@@ -392,73 +382,28 @@ pub(crate) fn build(
     } else {
         None
     };
-    Ok(Box::new(Mpc {
-        model: plant,
-        qp: BoxQp::new(n, hessian),
-        inverse: Inverse::of(p, model),
-        fallback: OnOff::ShAdd {
-            crossover: p.sh_add_crossover,
-        },
-        linear: vec![0.0; n],
-        lo: vec![0.0; n],
-        hi: vec![0.0; n],
-        plan: vec![0.0; n],
-        horizon,
-        step: None,
-    }))
+    Ok(Box::new(Mpc::new(p, Inverse::of(p, model))?))
 }
 
 impl Mpc {
-    fn step_map(&mut self, h: f64, p: &ControllerParams) -> &StepMap {
-        if self
-            .step
-            .as_ref()
-            .is_none_or(|m| m.h.to_bits() != h.to_bits())
-        {
-            let (phi, gamma) = self.model.discrete(h);
-            let q = self
-                .model
-                .process_noise(h, p.mpc.road_intensity, p.mpc.force_intensity);
-            self.step = Some(StepMap { h, phi, gamma, q });
-        }
-        self.step.as_ref().expect("just set")
-    }
-
-    /// The measurements the sensor configuration gives the filter.
-    fn measurements(&self, s: &Situation, out: &mut [Measurement; 4]) -> usize {
-        let p = s.params;
-        let m = &p.mpc;
-        let (r_a, r_v) = (p.kalman.r_a + m.r_acceleration, p.kalman.r_v + m.r_velocity);
-        match p.sensing.sensors {
-            Sensors::Ideal => {
-                out[0] = Measurement::of_state(SEAT_VELOCITY, s.seat[1], r_v);
-                out[1] = Measurement::of_state(STROKE, s.stroke, m.r_stroke);
-                out[2] = Measurement::stroke_velocity(s.stroke_velocity, m.r_velocity);
-                out[3] =
-                    Measurement::acceleration(&self.model, SEAT_VELOCITY, s.accelerations[0], r_a);
-                4
-            }
-            Sensors::Realistic => {
-                out[0] =
-                    Measurement::acceleration(&self.model, SEAT_VELOCITY, s.accelerations[0], r_a);
-                out[1] = Measurement::of_state(
-                    STROKE,
-                    s.measured.stroke,
-                    p.sensing.r_stroke + m.r_stroke,
-                );
-                if p.sensing.cab_accelerometer {
-                    out[2] = Measurement::cab_acceleration(
-                        &self.model,
-                        s.accelerations[1],
-                        r_a,
-                        m.road_velocity_variance,
-                    );
-                    3
-                } else {
-                    2
-                }
-            }
-        }
+    /// The law of `p` with the inverse `inverse`.
+    pub(crate) fn new(p: &ControllerParams, inverse: Inverse) -> Result<Mpc, ControllerError> {
+        let filter = Filter::new(p);
+        let (horizon, hessian) = Horizon::new(&filter.model, p)?;
+        let n = horizon.n;
+        Ok(Mpc {
+            filter,
+            qp: BoxQp::new(n, hessian),
+            inverse,
+            fallback: OnOff::ShAdd {
+                crossover: p.sh_add_crossover,
+            },
+            linear: vec![0.0; n],
+            lo: vec![0.0; n],
+            hi: vec![0.0; n],
+            plan: vec![0.0; n],
+            horizon,
+        })
     }
 
     /// The band of every interval for the plan in `self.plan` from state `s0`; interval 0 at the
@@ -488,7 +433,12 @@ impl Mpc {
     }
 
     /// The force for the coming interval, or why the QP failed.
-    fn optimal_force(&mut self, s: &Situation, s0: &V6, previous: f64) -> Result<f64, Fallback> {
+    pub(crate) fn optimal_force(
+        &mut self,
+        s: &Situation,
+        s0: &V6,
+        previous: f64,
+    ) -> Result<f64, Fallback> {
         let n = self.horizon.n;
         let r_rate = s.params.mpc.r_rate;
         for j in 0..n {
@@ -531,6 +481,18 @@ impl Mpc {
     }
 }
 
+impl Mpc {
+    /// After a decision of [`Mpc::optimal_force`] outside the law's own step (`mpc_anfis`'s
+    /// teacher, which keeps the plan here instead of in a memory): the plan stays the next warm
+    /// start when it succeeded, else the next solve starts from zero, as the law's does.
+    #[cfg(feature = "teacher")]
+    pub(crate) fn keep_plan(&mut self, solved: bool) {
+        if !solved {
+            self.plan.iter_mut().for_each(|u| *u = 0.0);
+        }
+    }
+}
+
 impl Law for Mpc {
     fn damper_model(&self) -> bool {
         true
@@ -541,35 +503,11 @@ impl Law for Mpc {
     }
 
     fn decide(&mut self, s: &Situation, memory: &mut Memory) -> Decision {
-        let p = s.params;
         let mem = memory.values_mut();
-        let previous = mem[APPLIED];
-        let mut buf = [Measurement::of_state(0, 0.0, 1.0); 4];
-        let count = self.measurements(s, &mut buf);
-        {
-            let (head, _) = mem.split_at_mut(APPLIED);
-            let (sv, pv) = head.split_at_mut(P);
-            let mut est = Estimate {
-                s: &mut sv[S..],
-                p: pv,
-            };
-            match s.elapsed {
-                None => {
-                    let (s0, prior) = first_guess(s.stroke, s.seat[1], s.stroke_velocity);
-                    est.start(&s0, &prior);
-                }
-                Some(h) => {
-                    let map = self.step_map(h, p);
-                    let (phi, gamma, q) = (map.phi, map.gamma, map.q);
-                    est.predict(&phi, &gamma, &q, previous);
-                }
-            }
-            est.update(&buf[..count], previous);
-        }
-        let s0 = V6::from_column_slice(&mem[S..S + 6]);
+        let previous = mem[filter::APPLIED];
+        let estimated = self.filter.advance(s, mem);
+        let s0 = filter::state(mem);
         self.plan.copy_from_slice(&mem[PLAN..PLAN + self.horizon.n]);
-        // The estimate: its state and its covariance.
-        let estimated = mem[S..APPLIED].iter().all(|v| v.is_finite());
         let force = if estimated {
             self.optimal_force(s, &s0, previous)
         } else {
@@ -577,46 +515,17 @@ impl Law for Mpc {
         };
         let decision = match force {
             Ok(f) => {
-                let current = if f <= self.lo[0] || f >= self.hi[0] {
-                    // A bound of the band: its current.
-                    let (off, on) = (s.force_at(0.0), s.force_at(p.i_max));
-                    if (f - on).abs() <= (f - off).abs() {
-                        p.i_max
-                    } else {
-                        0.0
-                    }
-                } else {
-                    self.inverse.current(s, f)
-                };
                 mem[PLAN..PLAN + self.horizon.n].copy_from_slice(&self.plan);
-                Decision {
-                    current,
-                    demand: f,
-                    fallback: None,
-                }
+                filter::decision(s, f, self.lo[0], self.hi[0], &self.inverse)
             }
             Err(cause) => {
                 // A failed estimate or QP: sh_add on the same estimates, and a fresh plan next time.
                 mem[PLAN..PLAN + self.horizon.n]
                     .iter_mut()
                     .for_each(|u| *u = 0.0);
-                if !estimated {
-                    let (g, prior) = first_guess(s.stroke, s.seat[1], s.stroke_velocity);
-                    mem[S..S + 6].copy_from_slice(g.as_slice());
-                    for i in 0..6 {
-                        for j in 0..6 {
-                            mem[P + 6 * i + j] = if i == j { prior[i] } else { 0.0 };
-                        }
-                    }
-                }
-                Decision {
-                    fallback: Some(cause),
-                    ..s.on_off(self.fallback.on(&Motion::of(s)))
-                }
+                filter::fall_back(s, mem, estimated, cause, &self.fallback)
             }
         };
-        let current = decision.current.clamp(0.0, p.i_max);
-        mem[APPLIED] = s.damper.force(s.stroke, s.stroke_velocity, current);
-        decision
+        filter::applied(s, mem, decision)
     }
 }

@@ -1,0 +1,427 @@
+//! The policy of strategy `mpc_anfis` (the MPC made explicit), trained by DAgger: the tuned `mpc`
+//! law (ideal sensing) is the teacher (`seat_controller::teacher`). Round 0 lets the teacher drive
+//! the closed loop (plant, damper model, generated ISO 8608 class-D roads) and keeps its force at
+//! the estimated states; every later round lets the policy of the round before drive and the
+//! teacher label the states the policy visits; the policy is trained by the hybrid rule on all
+//! labels so far (an ANFIS of the 6 plant states whose output is the force's place in the
+//! damper's band, `seat_controller::policy_target`). Its closed-loop rms driver acceleration beside
+//! the teacher's is recorded per round and on held-out roads. The policy is trained on the MPC's
+//! decisions at causally estimated states only, never on the full optimum's currents (which
+//! depend on the future road).
+
+use std::path::Path;
+use std::time::Instant;
+
+use anfis::{Anfis, Dataset, HybridConfig, Structure, train_hybrid};
+use anyhow::{Context, Result, anyhow, bail};
+use seat_cab::{Road, RoadSpec};
+use seat_controller::teacher::{self, Mode, Sample};
+use seat_controller::{
+    ControllerParams, POLICY_INPUTS, Preset, SeatController, Strategy, in_band, policy_target,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::stamp;
+
+/// The policy's file (the controller FMU's resource) and its companions.
+pub const MODEL_FILE: &str = "mpc_anfis.json";
+pub const HISTORY_FILE: &str = "mpc_anfis.history.json";
+
+/// Names of the policy's inputs, the plant state of the MPC's model.
+pub const STATE_NAMES: [&str; POLICY_INPUTS] = [
+    "driver_over_seat",
+    "stroke",
+    "cab_over_road",
+    "driver_velocity",
+    "seat_velocity",
+    "cab_velocity",
+];
+
+/// How the policy is trained.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DaggerPlan {
+    /// Road speeds \[m/s\] (class D) and road seeds of the training roads (every pair).
+    pub speeds: Vec<f64>,
+    pub seeds: Vec<i32>,
+    /// Seeds of the held-out roads (the same speeds).
+    pub held_out: Vec<i32>,
+    /// Length of a road \[s\] and the time dropped before the rms driver acceleration \[s\].
+    pub duration: f64,
+    pub drop: f64,
+    /// A label every this many samples (1 ms each).
+    pub every: usize,
+    /// Rounds after the teacher's.
+    pub rounds: usize,
+    /// Membership functions per input and hybrid epochs per round.
+    pub mfs: usize,
+    pub epochs: usize,
+}
+
+impl DaggerPlan {
+    /// The main job's plan (also what the packer trains a missing policy with).
+    pub fn default_budget() -> Self {
+        DaggerPlan {
+            speeds: vec![1.0, 2.0],
+            seeds: vec![0, 1, 2],
+            held_out: vec![100, 101],
+            duration: 30.0,
+            drop: 5.0,
+            every: 5,
+            rounds: 3,
+            mfs: 2,
+            epochs: 50,
+        }
+    }
+
+    /// A small plan (CI).
+    pub fn quick() -> Self {
+        DaggerPlan {
+            seeds: vec![0],
+            held_out: vec![100],
+            duration: 10.0,
+            rounds: 1,
+            epochs: 10,
+            ..Self::default_budget()
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        if self.speeds.is_empty() || self.seeds.is_empty() || self.held_out.is_empty() {
+            bail!("the plan needs speeds, training seeds and held-out seeds");
+        }
+        if self.every == 0 || self.mfs < 2 || self.epochs == 0 {
+            bail!("every and epochs must be at least 1, mfs at least 2");
+        }
+        if !(self.drop >= 0.0 && self.duration > self.drop) {
+            bail!(
+                "the road ({} s) must be longer than the dropped time ({} s)",
+                self.duration,
+                self.drop
+            );
+        }
+        Ok(())
+    }
+}
+
+/// What produced a policy file: the packer refuses one whose teacher (the controller's tuned
+/// parameters, plant and damper as the code has them now) or file format changed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Producer {
+    pub model_format_version: u32,
+    pub model_hash: String,
+    /// The parameters in use of the teacher's controller (`mpc_anfis`, tuned preset, ideal
+    /// sensing).
+    pub teacher: ControllerParams,
+    pub plan: DaggerPlan,
+}
+
+/// The controller the policy is trained for (and its teacher's parameters).
+fn controller_params() -> ControllerParams {
+    ControllerParams::with(Preset::Tuned, Strategy::MpcAnfis)
+}
+
+/// One round's figures.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Round {
+    pub labels: usize,
+    /// The policy's rms imitation error (its force in the band against the teacher's) over all
+    /// labels so far \[N\], after training.
+    pub train_rmse: f64,
+    /// Mean over the training roads of the rms driver acceleration \[m/s²\]: the policy of this
+    /// round driving, and (round 0) the teacher.
+    pub policy_rms: f64,
+    pub seconds: f64,
+}
+
+/// The history file's content.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct History {
+    pub plan: DaggerPlan,
+    /// Mean over the training roads of the teacher's rms driver acceleration \[m/s²\].
+    pub teacher_rms: f64,
+    pub rounds: Vec<Round>,
+    /// Held-out roads: the teacher's and the final policy's mean rms driver acceleration.
+    pub held_out_teacher_rms: f64,
+    pub held_out_policy_rms: f64,
+    pub seconds: f64,
+}
+
+fn road(speed: f64, seed: i32, duration: f64) -> Result<Road> {
+    Road::generate(&RoadSpec {
+        class: 4,
+        speed,
+        seed,
+        duration: duration + 0.01,
+        rate: 1000.0,
+        bump: None,
+    })
+    .map_err(|e| anyhow!("road at {speed} m/s, seed {seed}: {e}"))
+}
+
+const H: f64 = 1e-3;
+
+/// The rms driver acceleration of the controller of `policy` (`None`: the teacher drives, a
+/// lesson must run) on `road`, after `drop` s.
+fn run(policy: Option<&Anfis>, road: &Road, plan: &DaggerPlan) -> Result<f64> {
+    let mut c = SeatController::new(controller_params(), policy.cloned())
+        .map_err(|e| anyhow!("the mpc_anfis controller: {e}"))?;
+    let acc = teacher::closed_loop(&mut c, road, plan.duration, H)
+        .map_err(|e| anyhow!("closed loop: {e}"))?;
+    let kept = &acc[(plan.drop / H).round() as usize..];
+    Ok((kept.iter().map(|a| a * a).sum::<f64>() / kept.len() as f64).sqrt())
+}
+
+/// The rms driver acceleration on `road` with `mode`'s driver (the teacher or `policy`), and
+/// the labels of the run.
+fn lesson(
+    mode: Mode,
+    policy: Option<&Anfis>,
+    road: &Road,
+    plan: &DaggerPlan,
+) -> Result<(f64, Vec<Sample>)> {
+    teacher::start(mode, plan.every);
+    let rms = run(policy, road, plan);
+    let samples = teacher::take().expect("started").samples;
+    Ok((rms?, samples))
+}
+
+fn fit(samples: &[Sample], plan: &DaggerPlan) -> Result<(Anfis, f64)> {
+    let inputs = samples.iter().flat_map(|s| s.state).collect();
+    let targets = samples
+        .iter()
+        .map(|s| policy_target(s.force, s.band.0, s.band.1))
+        .collect();
+    let data = Dataset::new(inputs, targets, POLICY_INPUTS).map_err(|e| anyhow!("{e}"))?;
+    let names = STATE_NAMES.map(String::from).to_vec();
+    let structure = Structure::with_names(names, plan.mfs, "force".into())
+        .map_err(|e| anyhow!("the policy's structure: {e}"))?;
+    let config = HybridConfig {
+        epochs: plan.epochs,
+        ..HybridConfig::default()
+    };
+    let trained = train_hybrid(&data, &structure, &config)
+        .map_err(|e| anyhow!("training the policy: {e}"))?;
+    let model = trained.model;
+    let e2: f64 = samples
+        .iter()
+        .map(|s| (in_band(model.eval(&s.state), s.band.0, s.band.1) - s.force).powi(2))
+        .sum();
+    Ok((model, (e2 / samples.len() as f64).sqrt()))
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+/// Trains the policy by `plan` into `out` (`mpc_anfis.json`, its stamp and history).
+pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
+    plan.validate()?;
+    let start = Instant::now();
+    let roads = |seeds: &[i32]| -> Result<Vec<Road>> {
+        let mut v = Vec::new();
+        for &speed in &plan.speeds {
+            for &seed in seeds {
+                v.push(road(speed, seed, plan.duration)?);
+            }
+        }
+        Ok(v)
+    };
+    let (training, held_out) = (roads(&plan.seeds)?, roads(&plan.held_out)?);
+    let mut labels = Vec::new();
+    let mut teacher_rms = Vec::new();
+    for r in &training {
+        let (rms, samples) = lesson(Mode::Drive, None, r, plan)?;
+        teacher_rms.push(rms);
+        labels.extend(samples);
+    }
+    let teacher_rms = mean(&teacher_rms);
+    let (mut policy, mut rmse) = fit(&labels, plan)?;
+    let mut rounds = Vec::new();
+    for round in 0..=plan.rounds {
+        let t = Instant::now();
+        let mut rms = Vec::new();
+        let mut new = Vec::new();
+        for r in &training {
+            let (x, samples) = lesson(Mode::Label, Some(&policy), r, plan)?;
+            rms.push(x);
+            new.extend(samples);
+        }
+        rounds.push(Round {
+            labels: labels.len(),
+            train_rmse: rmse,
+            policy_rms: mean(&rms),
+            seconds: t.elapsed().as_secs_f64(),
+        });
+        eprintln!(
+            "mpc_anfis round {round}: {} labels, imitation rmse {rmse:.2} N, rms driver acceleration {:.4} m/s2 (teacher {teacher_rms:.4})",
+            labels.len(),
+            mean(&rms)
+        );
+        if round == plan.rounds {
+            break;
+        }
+        labels.extend(new);
+        (policy, rmse) = fit(&labels, plan)?;
+    }
+    let mut held = (Vec::new(), Vec::new());
+    for r in &held_out {
+        held.0.push(lesson(Mode::Drive, None, r, plan)?.0);
+        held.1.push(run(Some(&policy), r, plan)?);
+    }
+    let history = History {
+        plan: plan.clone(),
+        teacher_rms,
+        rounds,
+        held_out_teacher_rms: mean(&held.0),
+        held_out_policy_rms: mean(&held.1),
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let model = out.join(MODEL_FILE);
+    anfis::file::save(&model, &policy, None)
+        .map_err(|e| anyhow!("saving {}: {e}", model.display()))?;
+    stamp::write_record(&model, producer(policy.content_hash(), plan.clone()))?;
+    let text = serde_json::to_string_pretty(&history)? + "\n";
+    std::fs::write(out.join(HISTORY_FILE), text)
+        .with_context(|| format!("writing {}", out.join(HISTORY_FILE).display()))?;
+    Ok(history)
+}
+
+fn producer(model_hash: String, plan: DaggerPlan) -> Producer {
+    Producer {
+        model_format_version: anfis::file::VERSION,
+        model_hash,
+        teacher: controller_params().in_use(),
+        plan,
+    }
+}
+
+/// Refuses a policy whose stamp is missing, edited, or names another teacher or file format.
+pub fn check(model: &Path) -> Result<()> {
+    let retrain = "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis (or delete it to train it with the default plan)";
+    stamp::check_record(model, retrain, |found: &Producer, hash| {
+        producer(hash, found.plan.clone())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use seat_controller::{Measurements, SensingParams, Sensors};
+
+    /// Multi-sine measurements, with a non-finite stroke now and then (the held-estimate path).
+    fn measured(k: usize) -> Measurements {
+        let (t, w) = (k as f64 * H, std::f64::consts::TAU);
+        let sine = |a: f64, f: f64, p: f64| a * (f * w * t + p).sin();
+        let rate = |a: f64, f: f64, p: f64| a * f * w * (f * w * t + p).cos();
+        Measurements {
+            seat_displacement: sine(0.01, 1.7, 0.0) + sine(0.002, 5.3, 0.0),
+            seat_velocity: rate(0.01, 1.7, 0.0) + rate(0.002, 5.3, 0.0),
+            seat_acceleration: -0.01 * (1.7 * w).powi(2) * (1.7 * w * t).sin(),
+            stroke: if k % 700 == 350 {
+                f64::NAN
+            } else {
+                sine(0.015, 1.7, 1.0) + sine(0.001, 7.1, 0.0)
+            },
+            stroke_velocity: rate(0.015, 1.7, 1.0) + rate(0.001, 7.1, 0.0),
+            cab_acceleration: sine(0.3, 1.1, 0.5),
+        }
+    }
+
+    #[test]
+    fn a_driving_teacher_is_the_mpc_law_and_labels_its_demands() {
+        let realistic = SensingParams {
+            sensors: Sensors::Realistic,
+            cab_accelerometer: true,
+            ..controller_params().sensing
+        };
+        for sensing in [controller_params().sensing, realistic] {
+            let p = |strategy| ControllerParams {
+                sensing,
+                ..ControllerParams::with(Preset::Tuned, strategy)
+            };
+            let mut mpc = SeatController::new(p(Strategy::Mpc), None).unwrap();
+            teacher::start(Mode::Drive, 1);
+            let mut taught = SeatController::new(p(Strategy::MpcAnfis), None).unwrap();
+            let mut demands = Vec::new();
+            for k in 0..3000 {
+                let m = measured(k);
+                let (a, b) = (mpc.step(&m, H).unwrap(), taught.step(&m, H).unwrap());
+                assert_eq!(a.current.to_bits(), b.current.to_bits(), "step {k}");
+                assert_eq!(
+                    a.force_demand.to_bits(),
+                    b.force_demand.to_bits(),
+                    "step {k}"
+                );
+                assert_eq!(a.fallback, b.fallback, "step {k}");
+                if a.warning.is_none() && a.fallback.is_none() {
+                    demands.push(a.force_demand);
+                }
+            }
+            let labels: Vec<f64> = teacher::take()
+                .unwrap()
+                .samples
+                .iter()
+                .map(|s| s.force)
+                .collect();
+            assert!(labels.len() > 2900, "{} labels", labels.len());
+            assert_eq!(labels, demands);
+        }
+    }
+
+    #[test]
+    fn a_quick_policy_drives_near_its_teacher_and_its_stamp_guards_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let h = train(&DaggerPlan::quick(), dir.path()).unwrap();
+        assert_eq!(h.rounds.len(), DaggerPlan::quick().rounds + 1);
+        assert!(h.rounds.windows(2).all(|r| r[1].labels > r[0].labels));
+        // A policy that had learnt nothing drives far from the teacher (sh_add is ~1 % off it).
+        assert!(
+            h.held_out_policy_rms <= 1.05 * h.held_out_teacher_rms,
+            "{} against {}",
+            h.held_out_policy_rms,
+            h.held_out_teacher_rms
+        );
+        let model = dir.path().join(MODEL_FILE);
+        check(&model).unwrap();
+        // Trained for another teacher (the MPC's weights retuned since): stale.
+        let hash = anfis::file::load(&model).unwrap().hash;
+        let mut other = producer(hash, DaggerPlan::quick());
+        other.teacher.mpc.q_stroke *= 2.0;
+        stamp::write_record(&model, other).unwrap();
+        let e = check(&model).unwrap_err().to_string();
+        assert!(e.contains("is stale (teacher: stamped"), "{e}");
+        // Edited by hand: refused.
+        let path = stamp::path_of(&model);
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, text.replacen("\"every\": 5", "\"every\": 4", 1)).unwrap();
+        let e = check(&model).unwrap_err().to_string();
+        assert!(e.contains("does not match its content"), "{e}");
+    }
+
+    #[test]
+    fn a_policy_of_other_inputs_is_refused() {
+        let model = seat_controller_test_model(4);
+        let e = SeatController::new(controller_params(), Some(model)).unwrap_err();
+        assert_eq!(
+            e,
+            seat_controller::ControllerError::PolicyInputs { found: 4 }
+        );
+        let e = SeatController::new(controller_params(), None).unwrap_err();
+        assert!(e.to_string().contains("mpc_anfis.json"), "{e}");
+    }
+
+    fn seat_controller_test_model(inputs: usize) -> Anfis {
+        let structure = Structure::new(inputs, 2).unwrap();
+        let scaling = anfis::Scaling::new(vec![
+            anfis::InputRange {
+                min: -1.0,
+                max: 1.0
+            };
+            inputs
+        ]);
+        let antecedents = anfis::grid_antecedents(&structure);
+        let consequents = vec![0.0; structure.n_consequents()];
+        Anfis::new(structure, scaling, antecedents, consequents).unwrap()
+    }
+}
