@@ -12,7 +12,7 @@ use damper_inverse::training::{Plan, TRAINERS, execute, stem};
 use anfis::Trainer;
 
 /// The resource files `names` from `models`, training every missing model with
-/// [`Plan::default_budget`] (the policy: [`DaggerPlan::default_budget`]) first; a model whose
+/// [`Plan::default_budget`] (the policy: [`DaggerPlan::quick`]) first; a model whose
 /// stamp says it was produced for other damper parameters, data, teacher or file format is
 /// refused (`stamp::check`, `explicit_mpc::check`).
 pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
@@ -44,10 +44,10 @@ pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
     let policy = explicit_mpc::MODEL_FILE;
     if names.contains(&policy) && !models.join(policy).is_file() {
         eprintln!(
-            "no trained {policy} in {}: training it with the default plan (`train mpc-anfis`)",
+            "no trained {policy} in {}: training it with the small plan (`train mpc-anfis` trains the full one)",
             models.display()
         );
-        explicit_mpc::train(&DaggerPlan::default_budget(), models)?;
+        explicit_mpc::train(&DaggerPlan::quick(), models)?;
     }
     names
         .iter()

@@ -1,6 +1,7 @@
 //! The policy of strategy `mpc_anfis` (the MPC made explicit), trained by DAgger: the tuned `mpc`
 //! law (ideal sensing) is the teacher (`seat_controller::teacher`). Round 0 lets the teacher drive
-//! the closed loop (plant, damper model, generated ISO 8608 class-D roads) and keeps its force at
+//! the closed loop (plant, damper model, generated ISO 8608 class-D roads, each also with a bump
+//! in its middle: the shocks take the state far beyond a random road's) and keeps its force at
 //! the estimated states; every later round lets the policy of the round before drive and the
 //! teacher label the states the policy visits; the policy is trained by the hybrid rule on all
 //! labels so far (an ANFIS of the 6 plant states whose output is the force's place in the
@@ -14,7 +15,7 @@ use std::time::Instant;
 
 use anfis::{Anfis, Dataset, HybridConfig, Structure, train_hybrid};
 use anyhow::{Context, Result, anyhow, bail};
-use seat_cab::{Road, RoadSpec};
+use seat_cab::{Bump, Road, RoadSpec};
 use seat_controller::teacher::{self, Mode, Sample};
 use seat_controller::{
     ControllerParams, POLICY_INPUTS, Preset, SeatController, Strategy, in_band, policy_target,
@@ -40,15 +41,19 @@ pub const STATE_NAMES: [&str; POLICY_INPUTS] = [
 /// How the policy is trained.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DaggerPlan {
-    /// Road speeds \[m/s\] (class D) and road seeds of the training roads (every pair).
+    /// Road speeds \[m/s\] (class D) and road seeds of the training roads (every pair, each once
+    /// random and once with the bump `bump`).
     pub speeds: Vec<f64>,
     pub seeds: Vec<i32>,
     /// Seeds of the held-out roads (the same speeds).
     pub held_out: Vec<i32>,
+    /// Height and length of the bump in the middle of a shock road \[m\].
+    pub bump: (f64, f64),
     /// Length of a road \[s\] and the time dropped before the rms driver acceleration \[s\].
     pub duration: f64,
     pub drop: f64,
-    /// A label every this many samples (1 ms each).
+    /// A label every this many samples (1 ms each); on a shock road every sample from 0.5 s
+    /// before the bump to 2.5 s after its start (the rare, large states of its transient).
     pub every: usize,
     /// Rounds after the teacher's.
     pub rounds: usize,
@@ -58,12 +63,13 @@ pub struct DaggerPlan {
 }
 
 impl DaggerPlan {
-    /// The main job's plan (also what the packer trains a missing policy with).
+    /// The main job's plan.
     pub fn default_budget() -> Self {
         DaggerPlan {
             speeds: vec![1.0, 2.0],
-            seeds: vec![0, 1, 2],
+            seeds: (10..16).collect(),
             held_out: vec![100, 101],
+            bump: (0.05, 0.5),
             duration: 30.0,
             drop: 5.0,
             every: 5,
@@ -73,10 +79,10 @@ impl DaggerPlan {
         }
     }
 
-    /// A small plan (CI).
+    /// A small plan (CI; what the packer trains a missing policy with).
     pub fn quick() -> Self {
         DaggerPlan {
-            seeds: vec![0],
+            seeds: vec![10, 11, 12],
             held_out: vec![100],
             duration: 10.0,
             rounds: 1,
@@ -120,6 +126,13 @@ fn controller_params() -> ControllerParams {
     ControllerParams::with(Preset::Tuned, Strategy::MpcAnfis)
 }
 
+/// Mean rms driver accelerations \[m/s²\] over a set of roads, the random and the shock ones.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rms {
+    pub random: f64,
+    pub shock: f64,
+}
+
 /// One round's figures.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Round {
@@ -127,9 +140,8 @@ pub struct Round {
     /// The policy's rms imitation error (its force in the band against the teacher's) over all
     /// labels so far \[N\], after training.
     pub train_rmse: f64,
-    /// Mean over the training roads of the rms driver acceleration \[m/s²\]: the policy of this
-    /// round driving, and (round 0) the teacher.
-    pub policy_rms: f64,
+    /// On the training roads, the policy of this round driving.
+    pub policy: Rms,
     pub seconds: f64,
 }
 
@@ -137,25 +149,69 @@ pub struct Round {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct History {
     pub plan: DaggerPlan,
-    /// Mean over the training roads of the teacher's rms driver acceleration \[m/s²\].
-    pub teacher_rms: f64,
+    /// The teacher driving the training roads.
+    pub teacher: Rms,
     pub rounds: Vec<Round>,
-    /// Held-out roads: the teacher's and the final policy's mean rms driver acceleration.
-    pub held_out_teacher_rms: f64,
-    pub held_out_policy_rms: f64,
+    /// Held-out roads: the teacher and the final policy driving.
+    pub held_out_teacher: Rms,
+    pub held_out_policy: Rms,
     pub seconds: f64,
 }
 
-fn road(speed: f64, seed: i32, duration: f64) -> Result<Road> {
-    Road::generate(&RoadSpec {
-        class: 4,
-        speed,
-        seed,
-        duration: duration + 0.01,
-        rate: 1000.0,
-        bump: None,
-    })
-    .map_err(|e| anyhow!("road at {speed} m/s, seed {seed}: {e}"))
+/// A training or held-out road, and whether it has the bump.
+struct PlanRoad {
+    road: Road,
+    shock: bool,
+}
+
+/// The plan's roads of `seeds`: every speed and seed, random and with the bump.
+fn roads(plan: &DaggerPlan, seeds: &[i32]) -> Result<Vec<PlanRoad>> {
+    let mut out = Vec::new();
+    for &speed in &plan.speeds {
+        for &seed in seeds {
+            for shock in [false, true] {
+                let (height, length) = plan.bump;
+                let spec = RoadSpec {
+                    class: 4,
+                    speed,
+                    seed,
+                    duration: plan.duration + 0.01,
+                    rate: 1000.0,
+                    bump: shock.then_some(Bump {
+                        height,
+                        length,
+                        start: bump_start(plan),
+                    }),
+                };
+                let road = Road::generate(&spec)
+                    .map_err(|e| anyhow!("road at {speed} m/s, seed {seed}: {e}"))?;
+                out.push(PlanRoad { road, shock });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// When a shock road's bump starts: the middle of the kept time \[s\].
+fn bump_start(plan: &DaggerPlan) -> f64 {
+    0.5 * (plan.drop + plan.duration)
+}
+
+/// The means over the random and over the shock roads of `values` (one per road of `roads`).
+fn rms_of(roads: &[PlanRoad], values: &[f64]) -> Rms {
+    let mean_of = |shock: bool| {
+        let v: Vec<f64> = roads
+            .iter()
+            .zip(values)
+            .filter(|(r, _)| r.shock == shock)
+            .map(|(_, &x)| x)
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
+    Rms {
+        random: mean_of(false),
+        shock: mean_of(true),
+    }
 }
 
 const H: f64 = 1e-3;
@@ -172,16 +228,21 @@ fn run(policy: Option<&Anfis>, road: &Road, plan: &DaggerPlan) -> Result<f64> {
 }
 
 /// The rms driver acceleration on `road` with `mode`'s driver (the teacher or `policy`), and
-/// the labels of the run.
+/// the labels the plan keeps of the run.
 fn lesson(
     mode: Mode,
     policy: Option<&Anfis>,
-    road: &Road,
+    road: &PlanRoad,
     plan: &DaggerPlan,
 ) -> Result<(f64, Vec<Sample>)> {
-    teacher::start(mode, plan.every);
-    let rms = run(policy, road, plan);
-    let samples = teacher::take().expect("started").samples;
+    teacher::start(mode, 1);
+    let rms = run(policy, &road.road, plan);
+    let mut samples = teacher::take().expect("started").samples;
+    let bump = bump_start(plan);
+    samples.retain(|s| {
+        let t = s.sample as f64 * H;
+        s.sample.is_multiple_of(plan.every) || (road.shock && t >= bump - 0.5 && t <= bump + 2.5)
+    });
     Ok((rms?, samples))
 }
 
@@ -209,32 +270,19 @@ fn fit(samples: &[Sample], plan: &DaggerPlan) -> Result<(Anfis, f64)> {
     Ok((model, (e2 / samples.len() as f64).sqrt()))
 }
 
-fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len() as f64
-}
-
 /// Trains the policy by `plan` into `out` (`mpc_anfis.json`, its stamp and history).
 pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
     plan.validate()?;
     let start = Instant::now();
-    let roads = |seeds: &[i32]| -> Result<Vec<Road>> {
-        let mut v = Vec::new();
-        for &speed in &plan.speeds {
-            for &seed in seeds {
-                v.push(road(speed, seed, plan.duration)?);
-            }
-        }
-        Ok(v)
-    };
-    let (training, held_out) = (roads(&plan.seeds)?, roads(&plan.held_out)?);
+    let (training, held_out) = (roads(plan, &plan.seeds)?, roads(plan, &plan.held_out)?);
     let mut labels = Vec::new();
-    let mut teacher_rms = Vec::new();
+    let mut teacher = Vec::new();
     for r in &training {
         let (rms, samples) = lesson(Mode::Drive, None, r, plan)?;
-        teacher_rms.push(rms);
+        teacher.push(rms);
         labels.extend(samples);
     }
-    let teacher_rms = mean(&teacher_rms);
+    let teacher = rms_of(&training, &teacher);
     let (mut policy, mut rmse) = fit(&labels, plan)?;
     let mut rounds = Vec::new();
     for round in 0..=plan.rounds {
@@ -246,34 +294,38 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
             rms.push(x);
             new.extend(samples);
         }
+        let driven = rms_of(&training, &rms);
+        eprintln!(
+            "mpc_anfis round {round}: {} labels, imitation rmse {rmse:.2} N, rms driver acceleration {:.4} / {:.4} m/s2 random / shock (teacher {:.4} / {:.4})",
+            labels.len(),
+            driven.random,
+            driven.shock,
+            teacher.random,
+            teacher.shock
+        );
         rounds.push(Round {
             labels: labels.len(),
             train_rmse: rmse,
-            policy_rms: mean(&rms),
+            policy: driven,
             seconds: t.elapsed().as_secs_f64(),
         });
-        eprintln!(
-            "mpc_anfis round {round}: {} labels, imitation rmse {rmse:.2} N, rms driver acceleration {:.4} m/s2 (teacher {teacher_rms:.4})",
-            labels.len(),
-            mean(&rms)
-        );
         if round == plan.rounds {
             break;
         }
         labels.extend(new);
         (policy, rmse) = fit(&labels, plan)?;
     }
-    let mut held = (Vec::new(), Vec::new());
+    let (mut by_teacher, mut by_policy) = (Vec::new(), Vec::new());
     for r in &held_out {
-        held.0.push(lesson(Mode::Drive, None, r, plan)?.0);
-        held.1.push(run(Some(&policy), r, plan)?);
+        by_teacher.push(lesson(Mode::Drive, None, r, plan)?.0);
+        by_policy.push(run(Some(&policy), &r.road, plan)?);
     }
     let history = History {
         plan: plan.clone(),
-        teacher_rms,
+        teacher,
         rounds,
-        held_out_teacher_rms: mean(&held.0),
-        held_out_policy_rms: mean(&held.1),
+        held_out_teacher: rms_of(&held_out, &by_teacher),
+        held_out_policy: rms_of(&held_out, &by_policy),
         seconds: start.elapsed().as_secs_f64(),
     };
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -375,13 +427,12 @@ mod tests {
         let h = train(&DaggerPlan::quick(), dir.path()).unwrap();
         assert_eq!(h.rounds.len(), DaggerPlan::quick().rounds + 1);
         assert!(h.rounds.windows(2).all(|r| r[1].labels > r[0].labels));
-        // A policy that had learnt nothing drives far from the teacher (sh_add is ~1 % off it).
-        assert!(
-            h.held_out_policy_rms <= 1.05 * h.held_out_teacher_rms,
-            "{} against {}",
-            h.held_out_policy_rms,
-            h.held_out_teacher_rms
-        );
+        // On random roads a policy that had learnt little drives far from the teacher (sh_add
+        // is ~1 % off it). The quick plan's 3 bumps generalise loosely to the held-out ones
+        // (+11 % here; the main job's plan, 6 seeds and 3 rounds: +0.1 %).
+        let (p, t) = (h.held_out_policy, h.held_out_teacher);
+        assert!(p.random <= 1.05 * t.random, "{p:?} against {t:?}");
+        assert!(p.shock <= 1.20 * t.shock, "{p:?} against {t:?}");
         let model = dir.path().join(MODEL_FILE);
         check(&model).unwrap();
         // Trained for another teacher (the MPC's weights retuned since): stale.

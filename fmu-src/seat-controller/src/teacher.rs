@@ -28,10 +28,11 @@ pub enum Mode {
     Label,
 }
 
-/// One label: the estimated state, the expert's force there and the damper's band at that
-/// sample \[N\].
+/// One label: the law's sample count at it (from 0), the estimated state, the expert's force there
+/// and the damper's band at that sample \[N\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
+    pub sample: usize,
     pub state: [f64; 6],
     pub force: f64,
     pub band: (f64, f64),
@@ -120,6 +121,7 @@ impl Teacher {
             LESSON.with(|l| {
                 if let Some(lesson) = l.borrow_mut().as_mut() {
                     lesson.samples.push(Sample {
+                        sample: self.sample,
                         state,
                         force: f,
                         band,

@@ -93,18 +93,19 @@ enum Command {
         #[arg(long)]
         wall_seconds: f64,
     },
-    /// The inverse models and baselines of `--models` on a closed-loop run table of strategy
-    /// adrc_exact (its currents are the exact inverse of the demanded forces); writes
-    /// `<models>/closed_loop.json`.
     /// Strategy mpc_anfis's policy by DAgger on the tuned mpc law's decisions (ideal sensing,
-    /// class-D roads at 1 and 2 m/s): `<out>/mpc_anfis.json`, its stamp and history.
+    /// class-D roads at 1 and 2 m/s, random and with a bump): `<out>/mpc_anfis.json`, its stamp
+    /// and history.
     MpcAnfis {
         #[arg(long, default_value = "models")]
         out: PathBuf,
-        /// A small plan (one training road seed, 10 s roads, one round after the teacher's).
+        /// A small plan (three training road seeds, 10 s roads, one round after the teacher's).
         #[arg(long)]
         quick: bool,
     },
+    /// The inverse models and baselines of `--models` on a closed-loop run table of strategy
+    /// adrc_exact (its currents are the exact inverse of the demanded forces); writes
+    /// `<models>/closed_loop.json`.
     ClosedLoop {
         /// Run table (CSV with stroke, stroke_velocity, force_demand, current, force).
         #[arg(long)]
@@ -203,10 +204,13 @@ fn main() -> Result<()> {
             };
             let out = absolute(out);
             let h = explicit_mpc::train(&plan, &out)?;
+            let (p, t) = (h.held_out_policy, h.held_out_teacher);
             println!(
-                "mpc_anfis: rms driver acceleration {:.4} m/s2 against the mpc teacher's {:.4} on the held-out roads ({:.0} s); wrote {}",
-                h.held_out_policy_rms,
-                h.held_out_teacher_rms,
+                "mpc_anfis on the held-out roads: rms driver acceleration {:.4} / {:.4} m/s2 random / shock against the mpc teacher's {:.4} / {:.4} ({:.0} s); wrote {}",
+                p.random,
+                p.shock,
+                t.random,
+                t.shock,
                 h.seconds,
                 out.join(explicit_mpc::MODEL_FILE).display()
             );
