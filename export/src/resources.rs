@@ -1,6 +1,6 @@
 //! The packed resources of an FMU: the files its table names from `models/`, the trained models
 //! among them (the inverses, `mpc_anfis`'s policy) checked against their stamps (and trained with
-//! the default budget first when missing).
+//! a small budget first when missing).
 
 use std::path::Path;
 

@@ -18,14 +18,15 @@ use anyhow::{Context, Result, anyhow, bail};
 use seat_cab::{Bump, Road, RoadSpec};
 use seat_controller::teacher::{self, Mode, Sample};
 use seat_controller::{
-    ControllerParams, POLICY_INPUTS, Preset, SeatController, Strategy, in_band, policy_target,
+    ControllerParams, POLICY_FILE, POLICY_INPUTS, Preset, SeatController, Strategy, in_band,
+    policy_target,
 };
 use serde::{Deserialize, Serialize};
 
 use crate::stamp;
 
-/// The policy's file (the controller FMU's resource) and its companions.
-pub const MODEL_FILE: &str = "mpc_anfis.json";
+/// The policy's file (the controller FMU's resource) and its history beside it.
+pub const MODEL_FILE: &str = POLICY_FILE;
 pub const HISTORY_FILE: &str = "mpc_anfis.history.json";
 
 /// Names of the policy's inputs, the plant state of the MPC's model.
@@ -158,9 +159,11 @@ pub struct History {
     pub seconds: f64,
 }
 
-/// A training or held-out road, and whether it has the bump.
+/// A training or held-out road: its speed, seed, whether it has the bump.
 struct PlanRoad {
     road: Road,
+    speed: f64,
+    seed: i32,
     shock: bool,
 }
 
@@ -185,7 +188,12 @@ fn roads(plan: &DaggerPlan, seeds: &[i32]) -> Result<Vec<PlanRoad>> {
                 };
                 let road = Road::generate(&spec)
                     .map_err(|e| anyhow!("road at {speed} m/s, seed {seed}: {e}"))?;
-                out.push(PlanRoad { road, shock });
+                out.push(PlanRoad {
+                    road,
+                    speed,
+                    seed,
+                    shock,
+                });
             }
         }
     }
@@ -218,11 +226,17 @@ const H: f64 = 1e-3;
 
 /// The rms driver acceleration of the controller of `policy` (`None`: the teacher drives, a
 /// lesson must run) on `road`, after `drop` s.
-fn run(policy: Option<&Anfis>, road: &Road, plan: &DaggerPlan) -> Result<f64> {
+fn run(policy: Option<&Anfis>, road: &PlanRoad, plan: &DaggerPlan) -> Result<f64> {
     let mut c = SeatController::new(controller_params(), policy.cloned())
         .map_err(|e| anyhow!("the mpc_anfis controller: {e}"))?;
-    let acc = teacher::closed_loop(&mut c, road, plan.duration, H)
-        .map_err(|e| anyhow!("closed loop: {e}"))?;
+    let acc = teacher::closed_loop(&mut c, &road.road, plan.duration, H).map_err(|e| {
+        anyhow!(
+            "closed loop on the road at {} m/s, seed {}{}: {e}",
+            road.speed,
+            road.seed,
+            if road.shock { " with the bump" } else { "" }
+        )
+    })?;
     let kept = &acc[(plan.drop / H).round() as usize..];
     Ok((kept.iter().map(|a| a * a).sum::<f64>() / kept.len() as f64).sqrt())
 }
@@ -235,15 +249,15 @@ fn lesson(
     road: &PlanRoad,
     plan: &DaggerPlan,
 ) -> Result<(f64, Vec<Sample>)> {
-    teacher::start(mode, 1);
-    let rms = run(policy, &road.road, plan);
-    let mut samples = teacher::take().expect("started").samples;
+    let lesson = teacher::start(mode);
+    let rms = run(policy, road, plan)?;
+    let mut samples = lesson.finish();
     let bump = bump_start(plan);
     samples.retain(|s| {
         let t = s.sample as f64 * H;
         s.sample.is_multiple_of(plan.every) || (road.shock && t >= bump - 0.5 && t <= bump + 2.5)
     });
-    Ok((rms?, samples))
+    Ok((rms, samples))
 }
 
 fn fit(samples: &[Sample], plan: &DaggerPlan) -> Result<(Anfis, f64)> {
@@ -287,12 +301,16 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
     let mut rounds = Vec::new();
     for round in 0..=plan.rounds {
         let t = Instant::now();
-        let mut rms = Vec::new();
-        let mut new = Vec::new();
+        let (last, mut rms, mut new) = (round == plan.rounds, Vec::new(), Vec::new());
         for r in &training {
-            let (x, samples) = lesson(Mode::Label, Some(&policy), r, plan)?;
-            rms.push(x);
-            new.extend(samples);
+            if last {
+                // No labels after the last fit: the policy alone.
+                rms.push(run(Some(&policy), r, plan)?);
+            } else {
+                let (x, samples) = lesson(Mode::Label, Some(&policy), r, plan)?;
+                rms.push(x);
+                new.extend(samples);
+            }
         }
         let driven = rms_of(&training, &rms);
         eprintln!(
@@ -309,7 +327,7 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
             policy: driven,
             seconds: t.elapsed().as_secs_f64(),
         });
-        if round == plan.rounds {
+        if last {
             break;
         }
         labels.extend(new);
@@ -318,7 +336,7 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
     let (mut by_teacher, mut by_policy) = (Vec::new(), Vec::new());
     for r in &held_out {
         by_teacher.push(lesson(Mode::Drive, None, r, plan)?.0);
-        by_policy.push(run(Some(&policy), &r.road, plan)?);
+        by_policy.push(run(Some(&policy), r, plan)?);
     }
     let history = History {
         plan: plan.clone(),
@@ -350,7 +368,7 @@ fn producer(model_hash: String, plan: DaggerPlan) -> Producer {
 
 /// Refuses a policy whose stamp is missing, edited, or names another teacher or file format.
 pub fn check(model: &Path) -> Result<()> {
-    let retrain = "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis (or delete it to train it with the default plan)";
+    let retrain = "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis (or delete it, and the packer trains it with the small plan)";
     stamp::check_record(model, retrain, |found: &Producer, hash| {
         producer(hash, found.plan.clone())
     })
@@ -393,7 +411,7 @@ mod tests {
                 ..ControllerParams::with(Preset::Tuned, strategy)
             };
             let mut mpc = SeatController::new(p(Strategy::Mpc), None).unwrap();
-            teacher::start(Mode::Drive, 1);
+            let lesson = teacher::start(Mode::Drive);
             let mut taught = SeatController::new(p(Strategy::MpcAnfis), None).unwrap();
             let mut demands = Vec::new();
             for k in 0..3000 {
@@ -410,15 +428,20 @@ mod tests {
                     demands.push(a.force_demand);
                 }
             }
-            let labels: Vec<f64> = teacher::take()
-                .unwrap()
-                .samples
-                .iter()
-                .map(|s| s.force)
-                .collect();
+            let labels: Vec<f64> = lesson.finish().iter().map(|s| s.force).collect();
             assert!(labels.len() > 2900, "{} labels", labels.len());
             assert_eq!(labels, demands);
         }
+    }
+
+    #[test]
+    fn a_lesson_ends_when_dropped() {
+        {
+            let _lesson = teacher::start(Mode::Drive);
+            assert!(SeatController::new(controller_params(), None).is_ok());
+        }
+        // No lesson: the law needs its policy again.
+        assert!(SeatController::new(controller_params(), None).is_err());
     }
 
     #[test]

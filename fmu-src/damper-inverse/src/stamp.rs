@@ -127,8 +127,12 @@ pub fn check_record<P: Serialize + DeserializeOwned>(
             path.display()
         )
     })?;
-    let stamp: Stamp<P> = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not a model stamp; {retrain}", path.display()))?;
+    let stamp: Stamp<P> = serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{} is not a stamp of this code's layout (another version, or not a stamp); {retrain}",
+            path.display()
+        )
+    })?;
     if digest(&stamp.produced_by)? != stamp.hash {
         bail!(
             "{}: the stamp's hash does not match its content (edited?); {retrain}",

@@ -1,10 +1,12 @@
 //! The `mpc` law as the teacher of `mpc_anfis`, for training its policy (feature `teacher`; never
-//! in the FMU). While a [`Lesson`] is started on a thread, every `mpc_anfis` law built there also
-//! solves the MPC's problem at its own estimate each sample and records the expert's force with
-//! the state: the labels of DAgger. The teacher either drives (the law applies the expert's force:
-//! the first round, when there is no policy yet, and then exactly the `mpc` law with the exact
-//! inverse) or only labels the states the policy visits. [`closed_loop`] runs a controller on the
-//! plant and the damper model.
+//! in the FMU). While a lesson runs on a thread ([`start`] until its [`Lesson`] is finished or
+//! dropped), every `mpc_anfis` law built there also solves the MPC's problem at its own estimate
+//! each sample and records the expert's force with the state: the labels of DAgger. The teacher
+//! either drives (the law applies the expert's force: the first round, when there is no policy
+//! yet) or only labels the states the policy visits. Driving, the law is the `mpc` law with the
+//! exact inverse (`mpc_inverse = exact`), bit for bit over a run the controller does not reset or
+//! roll back: the expert's plan lives in the teacher, outside the controller's state.
+//! [`closed_loop`] runs a controller on the plant and the damper model.
 
 use std::cell::RefCell;
 use std::error::Error;
@@ -38,33 +40,43 @@ pub struct Sample {
     pub band: (f64, f64),
 }
 
-/// A lesson: its mode, every how many samples a label is kept, the labels so far.
-#[derive(Clone, Debug)]
-pub struct Lesson {
-    pub mode: Mode,
-    pub every: usize,
-    pub samples: Vec<Sample>,
+/// The running lesson of a thread: its mode and the labels so far.
+struct Running {
+    mode: Mode,
+    samples: Vec<Sample>,
 }
 
 thread_local! {
-    static LESSON: RefCell<Option<Lesson>> = const { RefCell::new(None) };
+    static LESSON: RefCell<Option<Running>> = const { RefCell::new(None) };
 }
 
-/// Starts a lesson on this thread: the `mpc_anfis` laws built from now on are taught.
-pub fn start(mode: Mode, every: usize) {
-    assert!(every > 0, "a label every 0 samples");
+/// A lesson on this thread; it ends when finished or dropped (a panic in between ends it too).
+#[must_use = "the lesson ends when this is dropped"]
+pub struct Lesson(());
+
+/// Starts a lesson on this thread (ending one still running): the `mpc_anfis` laws built until it
+/// ends are taught.
+pub fn start(mode: Mode) -> Lesson {
     LESSON.with(|l| {
-        *l.borrow_mut() = Some(Lesson {
+        *l.borrow_mut() = Some(Running {
             mode,
-            every,
             samples: Vec::new(),
         })
     });
+    Lesson(())
 }
 
-/// Ends the lesson and returns it (`None` when none was started).
-pub fn take() -> Option<Lesson> {
-    LESSON.with(|l| l.borrow_mut().take())
+impl Lesson {
+    /// Ends the lesson: its labels, in the order of the samples.
+    pub fn finish(self) -> Vec<Sample> {
+        LESSON.with(|l| l.borrow_mut().take().map(|r| r.samples).unwrap_or_default())
+    }
+}
+
+impl Drop for Lesson {
+    fn drop(&mut self) {
+        LESSON.with(|l| l.borrow_mut().take());
+    }
 }
 
 /// The expert of an `mpc_anfis` law.
@@ -72,20 +84,18 @@ pub fn take() -> Option<Lesson> {
 pub(crate) struct Teacher {
     expert: Mpc,
     mode: Mode,
-    every: usize,
+    /// The law's samples so far.
     sample: usize,
 }
 
 /// The teacher of a law built now with `p`: one when a lesson runs on this thread.
 pub(crate) fn for_law(p: &ControllerParams) -> Result<Option<Box<Teacher>>, ControllerError> {
-    let Some((mode, every)) = LESSON.with(|l| l.borrow().as_ref().map(|l| (l.mode, l.every)))
-    else {
+    let Some(mode) = LESSON.with(|l| l.borrow().as_ref().map(|l| l.mode)) else {
         return Ok(None);
     };
     Ok(Some(Box::new(Teacher {
         expert: Mpc::new(p, Inverse::of(p, None))?,
         mode,
-        every,
         sample: 0,
     })))
 }
@@ -96,9 +106,8 @@ impl Teacher {
     }
 
     /// The expert's force at the estimate `s0` (after the force `previous`; the band `band` at
-    /// this sample), recorded every
-    /// `every` samples; returned when the teacher drives (then exactly what `mpc` decides, a
-    /// failure included).
+    /// this sample), recorded; returned when the teacher drives (then exactly what `mpc`
+    /// decides, a failure included).
     pub fn teach(
         &mut self,
         s: &Situation,
@@ -113,9 +122,7 @@ impl Teacher {
             Err(Fallback::NonFiniteEstimate)
         };
         self.expert.keep_plan(force.is_ok());
-        if let Ok(f) = force
-            && self.sample.is_multiple_of(self.every)
-        {
+        if let Ok(f) = force {
             let mut state = [0.0; 6];
             state.copy_from_slice(s0.as_slice());
             LESSON.with(|l| {

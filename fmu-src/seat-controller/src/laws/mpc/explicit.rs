@@ -16,7 +16,7 @@ use crate::laws::on_off::OnOff;
 use crate::params::ControllerParams;
 
 /// The policy's file in the FMU's `resources/`.
-pub(crate) const MODEL_FILE: &str = "mpc_anfis.json";
+pub const MODEL_FILE: &str = "mpc_anfis.json";
 
 /// The policy's inputs: the plant state `s = (z_b − z_s, x, z_c − z_0, ż_b, ż_s, ż_c)`.
 pub const POLICY_INPUTS: usize = 6;
