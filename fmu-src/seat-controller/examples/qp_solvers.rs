@@ -25,33 +25,13 @@ use seat_cab::{Road, RoadSpec};
 use seat_controller::qp_record::{self, BoxQp, Instance, Record};
 use seat_controller::teacher;
 use seat_controller::{ControllerParams, Preset, SeatController, Strategy};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::error::Error;
 use std::hint::black_box;
 use std::time::Instant;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// The system allocator, counting the current thread's allocations.
-struct Counting;
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `alloc` above, i.e. from the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "../support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 const H: f64 = 1e-3;
 
@@ -112,10 +92,9 @@ impl Tally {
         }
     }
 
-    fn median(&self) -> f64 {
-        let mut v = self.nanos.clone();
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
+    /// The `f`-quantile of the solve times (`nanos` sorted) \[ns\].
+    fn quantile(&self, f: f64) -> f64 {
+        self.nanos[((self.nanos.len() - 1) as f64 * f).round() as usize]
     }
 
     fn mean(&self) -> f64 {
@@ -123,10 +102,8 @@ impl Tally {
     }
 
     fn row(&self, name: &str) {
-        let mut v = self.nanos.clone();
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        let q = |f: f64| v[((n - 1) as f64 * f).round() as usize] / 1e3;
+        let n = self.nanos.len();
+        let q = |f: f64| self.quantile(f) / 1e3;
         println!(
             "{name:<34} {:>8.2} {:>8.2} {:>8.2} {:>9.1} {:>8.2} {:>8.2} {:>9}",
             q(0.5),
@@ -285,11 +262,11 @@ fn main() -> Result<(), Box<dyn Error>> {
             for r in 0..solvers.len() {
                 let s = (k + r) % solvers.len();
                 let tally = &mut tallies[s];
-                let before = ALLOCATIONS.with(Cell::get);
+                let before = allocations();
                 let start = Instant::now();
                 let outcome = black_box(solvers[s].solve(q, &mut answers[s]));
                 tally.nanos.push(start.elapsed().as_nanos() as f64);
-                tally.allocations += ALLOCATIONS.with(Cell::get) - before;
+                tally.allocations += allocations() - before;
                 match outcome.map_err(|e| format!("{}, QP {k} at {speed} m/s: {e}", NAMES[s]))? {
                     Outcome::Solved { iterations } => tally.iterations += iterations,
                     Outcome::Reduced { iterations } => {
@@ -346,7 +323,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     println!(
         "solver                    µs per solve: median     mean      p99  largest   allocs    iters  unsolved"
     );
-    for (tally, name) in tallies.iter().zip(NAMES) {
+    for (tally, name) in tallies.iter_mut().zip(NAMES) {
+        tally.nanos.sort_by(f64::total_cmp);
         tally.row(name);
     }
     let ours = &tallies[0];
@@ -355,7 +333,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             "{name} / ours: median {:.1}x, mean {:.1}x; our objective minus its at most \
              {:.1e} of the objective's scale, answers apart by at most {:.1e} and outside the box \
              by at most {:.1e} of the largest bound",
-            tally.median() / ours.median(),
+            tally.quantile(0.5) / ours.quantile(0.5),
             tally.mean() / ours.mean(),
             tally.our_excess,
             tally.difference,

@@ -6,30 +6,10 @@ use seat_controller::{
     Choice, ControllerParams, Measurements, Preset, SeatController, SensingParams, Sensors,
     Strategy,
 };
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// The system allocator, counting allocations made by the current thread.
-struct Counting;
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `alloc` above, i.e. from the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "../support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 /// An 81-rule model with smooth, varying parameters (the values do not matter here).
 fn anfis() -> Anfis {
@@ -93,7 +73,7 @@ fn step_does_not_allocate() {
             anfis()
         };
         let mut c = SeatController::new(p, Some(model)).unwrap();
-        let before = ALLOCATIONS.with(Cell::get);
+        let before = allocations();
         let mut sum = 0.0;
         for k in 0..2000 {
             let t = k as f64 * 1e-3;
@@ -118,6 +98,6 @@ fn step_does_not_allocate() {
             assert!(c.step(&m, -1.0).is_err());
         }
         assert!(sum.is_finite());
-        assert_eq!(ALLOCATIONS.with(Cell::get), before, "{strategy:?}");
+        assert_eq!(allocations(), before, "{strategy:?}");
     }
 }

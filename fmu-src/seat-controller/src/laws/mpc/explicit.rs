@@ -1,9 +1,10 @@
 //! Strategy `mpc_anfis`: the `mpc` law made explicit. An ANFIS policy of the Kalman estimate of
 //! the plant's state `s` (module `filter`, the estimate `mpc` keeps; `s` in the order of module
 //! `model`) gives the force's place in the damper's band at the present sample ([`in_band`]: 0 the
-//! lower bound, 1 the upper), which becomes a current by the rule of `mpc` with the exact inverse. The policy is trained offline on the MPC's
-//! own decisions at the states this law visits (DAgger: `damper-inverse`'s `train mpc-anfis`), so
-//! a sample costs one forward pass instead of two QP solves. A non-finite estimate or policy output
+//! lower bound, 1 the upper), which becomes a current by the rule of `mpc` with the exact inverse.
+//! The policy is trained offline on the MPC's own decisions at the states this law visits (DAgger:
+//! `damper-inverse`'s `train mpc-anfis`), so a sample costs one forward pass instead of two QP
+//! solves. A non-finite estimate or policy output
 //! falls back to `sh_add` on the same estimates.
 
 use anfis::Anfis;
@@ -24,7 +25,7 @@ pub const POLICY_INPUTS: usize = 6;
 #[derive(Clone, Debug)]
 pub(crate) struct MpcAnfis {
     filter: Filter,
-    /// `None` only while a teacher drives (training).
+    /// `None` only while a teacher drives (training; a teacher that drives decides alone).
     policy: Option<Box<Anfis>>,
     inverse: Inverse,
     fallback: OnOff,
@@ -43,24 +44,18 @@ pub(crate) fn build(
     #[cfg(feature = "teacher")]
     let teacher = crate::teacher::for_law(p)?;
     #[cfg(feature = "teacher")]
-    let model = model.filter(|_| teacher.as_ref().is_none_or(|t| !t.drives()));
+    let teacher_drives = teacher.as_ref().is_some_and(|t| t.drives());
     #[cfg(not(feature = "teacher"))]
     let teacher_drives = false;
-    #[cfg(feature = "teacher")]
-    let teacher_drives = teacher.as_ref().is_some_and(|t| t.drives());
-    let policy = match model {
-        Some(m) => Some(Box::new(m)),
-        None if teacher_drives => None,
-        None => {
-            return Err(ControllerError::MissingModel {
-                strategy: p.strategy,
-                file: MODEL_FILE,
-            });
-        }
-    };
+    if model.is_none() && !teacher_drives {
+        return Err(ControllerError::MissingModel {
+            strategy: p.strategy,
+            file: MODEL_FILE,
+        });
+    }
     Ok(Box::new(MpcAnfis {
         filter: Filter::new(p),
-        policy,
+        policy: model.map(Box::new),
         inverse: Inverse::of(p, None),
         fallback: OnOff::ShAdd {
             crossover: p.sh_add_crossover,
