@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{116edcd2-8f70-7d77-3565-c8aa5c40ba36}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SeatController" guid="{00f09e32-d0cc-0fd6-d7c2-90212770d136}" description="Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU" author="mr-seat-fmu developers" version="1.2.0" generationTool="mr-seat-fmu export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SeatController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m"><BaseUnit m="1"/></Unit>
@@ -39,7 +39,7 @@
         <Item name="sh_add" value="8" description="Mixed skyhook-ADD (Savaresi &amp; Spelta 2007): skyhook below, ADD above the crossover sh_add_crossover"/>
         <Item name="lqr_clipped" value="9" description="Clipped-optimal LQR (Dyke et al. 1996) on the estimated seat-driver state"/>
         <Item name="mpc" value="10" description="Model predictive control of the damper force on the 3-DOF plant (Kalman-estimated state, road velocity predicted zero, the damper's force band as constraint), through the inverse of mpc_inverse"/>
-        <Item name="mpc_anfis" value="11" description="Explicit MPC: an ANFIS policy (mpc_anfis.json) of the Kalman-estimated plant state, trained on the MPC's decisions at the states it visits (DAgger), giving the force's place in the damper's band, through the exact inverse"/>
+        <Item name="mpc_anfis" value="11" description="Explicit MPC: an ANFIS policy (mpc_anfis_&lt;sensors&gt;.json, one per sensor configuration) of the Kalman-estimated plant state, trained on the MPC's decisions at the states it visits (DAgger), giving the force's place in the damper's band, through the exact inverse"/>
       </Enumeration>
     </SimpleType>
     <SimpleType name="Preset" description="Which parameters a preset overrides, and with what">
@@ -325,7 +325,7 @@
       <Enumeration declaredType="MpcInverse" start="0"/>
     </ScalarVariable>
     <!-- 62 -->
-    <ScalarVariable name="inverse_model" valueReference="0" description="ANFIS model of a strategy that reads one (an inverse; for mpc_anfis its policy): empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json, mpc_anfis.json in resources/); else a file name in resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="inverse_model" valueReference="0" description="ANFIS model of a strategy that reads one (an inverse; for mpc_anfis its policy): empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json; mpc_anfis_ideal.json, mpc_anfis_realistic.json or mpc_anfis_realistic_cab_accelerometer.json by the sensors, in resources/); else a file name in resources/ or an absolute path" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <!-- 63 -->

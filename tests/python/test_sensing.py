@@ -3,7 +3,10 @@ neither sh_add (the observation layer's estimates) nor mpc (its own filter too) 
 without it, on a random and a shock road of a seed the presets were not tuned on. (A road step at
 the start once made the cab signal cost the MPC up to half its gain: docs/deviations.md.)"""
 
+import zipfile
+
 import pytest
+from mrseat import catalogue, sensors
 from mrseat.optimum import baselines
 from mrseat.optimum.__main__ import road_scenario
 
@@ -21,3 +24,18 @@ def test_the_cab_accelerometer_costs_nothing(controller_dist, strategy, shock):
     rms = {m: float(by_mode[m][strategy]["rms_driver_acc"]) for m in MODES}
     print(strategy, shock, rms)
     assert rms[MODES[1]] <= ALLOWED * rms[MODES[0]], rms
+
+
+def test_the_realistic_policies_are_trained_for_the_simulated_sensors(controller_dist):
+    """`validation/run` tells mpc_anfis's realistic policies' trainer (`--r-a`, `--r-stroke`) the
+    variances a noisy scenario tells the controller; the packed FMU has a policy per sensor
+    configuration."""
+    fmu = controller_dist / "SeatController.fmu"
+    cat = catalogue.read_catalogue(fmu)
+    args = sensors.trainer_args()
+    given = {args[0]: float(args[1]), args[2]: float(args[3])}
+    told = catalogue.told(cat, True)
+    assert given == {"--r-a": told["r_a"], "--r-stroke": told["r_stroke"]}
+    names = zipfile.ZipFile(fmu).namelist()
+    for mode in ("ideal", "realistic", "realistic_cab_accelerometer"):
+        assert f"resources/mpc_anfis_{mode}.json" in names, names

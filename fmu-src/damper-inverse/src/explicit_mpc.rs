@@ -1,5 +1,6 @@
-//! The policy of strategy `mpc_anfis` (the MPC made explicit), trained by DAgger: the tuned `mpc`
-//! law (ideal sensing) is the teacher (`seat_controller::teacher`). Round 0 lets the teacher drive
+//! The policies of strategy `mpc_anfis` (the MPC made explicit), one per sensor configuration, each
+//! trained by DAgger with the tuned `mpc` law of that configuration as the teacher
+//! (`seat_controller::teacher`), on the estimates of that configuration's filter. Round 0 lets the teacher drive
 //! the closed loop (plant, damper model, generated ISO 8608 class-D roads, each also with a bump
 //! in its middle: the shocks take the state far beyond a random road's) and keeps its force at
 //! the estimated states; every later round lets the policy of the round before drive and the
@@ -8,7 +9,10 @@
 //! damper's band, `seat_controller::policy_target`). Its closed-loop rms driver acceleration beside
 //! the teacher's is recorded per round and on held-out roads. The policy is trained on the MPC's
 //! decisions at causally estimated states only, never on the full optimum's currents (which
-//! depend on the future road).
+//! depend on the future road). The closed loop measures without sensor noise: with the
+//! project's sensor noise in the training runs as well, the realistic policies drove the Table 4
+//! roads no better (mean rms driver acceleration on the 2 m/s shock road 0.6518 against 0.6528
+//! m/s² noise-free, over both realistic configurations; the two runs' spread is larger).
 
 use std::path::Path;
 use std::time::Instant;
@@ -18,16 +22,65 @@ use anyhow::{Context, Result, anyhow, bail};
 use seat_cab::{Bump, Road, RoadSpec};
 use seat_controller::teacher::{self, Mode, Sample};
 use seat_controller::{
-    ControllerParams, POLICY_FILE, POLICY_INPUTS, Preset, SeatController, Strategy, in_band,
-    policy_target,
+    ControllerParams, POLICY_FILES, POLICY_INPUTS, Preset, SENSOR_MODES, SeatController, Strategy,
+    in_band, policy_target,
 };
 use serde::{Deserialize, Serialize};
 
 use crate::stamp;
 
-/// The policy's file (the controller FMU's resource) and its history beside it.
-pub const MODEL_FILE: &str = POLICY_FILE;
-pub const HISTORY_FILE: &str = "mpc_anfis.history.json";
+/// The sensor configuration a policy is trained for: an index of `SENSOR_MODES`, and for the
+/// realistic ones the noise variances its filter is told (the FMU parameters `r_a` and
+/// `r_stroke`; the start values when not given).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sensing {
+    pub mode: usize,
+    pub r_a: f64,
+    pub r_stroke: f64,
+}
+
+impl Sensing {
+    /// Configuration `name` (one of `SENSOR_MODES`) with the start values' noise variances.
+    pub fn named(name: &str) -> Result<Sensing> {
+        let mode = SENSOR_MODES
+            .iter()
+            .position(|m| *m == name)
+            .ok_or_else(|| {
+                anyhow!(
+                    "no sensor configuration {name:?} (known: {})",
+                    SENSOR_MODES.join(", ")
+                )
+            })?;
+        let start = ControllerParams::start();
+        Ok(Sensing {
+            mode,
+            r_a: start.kalman.r_a,
+            r_stroke: start.sensing.r_stroke,
+        })
+    }
+
+    /// The policy's file (the controller FMU's resource).
+    pub fn model_file(self) -> &'static str {
+        POLICY_FILES[self.mode]
+    }
+
+    /// The training history beside it.
+    pub fn history_file(self) -> String {
+        format!("mpc_anfis_{}.history.json", SENSOR_MODES[self.mode])
+    }
+
+    /// The controller the policy is trained for (and its teacher's parameters): the tuned preset
+    /// in this configuration.
+    fn controller_params(self) -> ControllerParams {
+        let mut p = ControllerParams::with(Preset::Tuned, Strategy::MpcAnfis);
+        p.sensing = p.sensing.with_mode(self.mode);
+        if self.mode > 0 {
+            p.kalman.r_a = self.r_a;
+            p.sensing.r_stroke = self.r_stroke;
+        }
+        p
+    }
+}
 
 /// Names of the policy's inputs, the plant state of the MPC's model.
 pub const STATE_NAMES: [&str; POLICY_INPUTS] = [
@@ -116,15 +169,12 @@ impl DaggerPlan {
 pub struct Producer {
     pub model_format_version: u32,
     pub model_hash: String,
-    /// The parameters in use of the teacher's controller (`mpc_anfis`, tuned preset, ideal
-    /// sensing).
+    /// The sensor configuration (a name of `SENSOR_MODES`).
+    pub sensors: String,
+    /// The parameters in use of the teacher's controller (`mpc_anfis`, tuned preset, that
+    /// configuration).
     pub teacher: ControllerParams,
     pub plan: DaggerPlan,
-}
-
-/// The controller the policy is trained for (and its teacher's parameters).
-fn controller_params() -> ControllerParams {
-    ControllerParams::with(Preset::Tuned, Strategy::MpcAnfis)
 }
 
 /// Mean rms driver accelerations \[m/s²\] over a set of roads, the random and the shock ones.
@@ -224,10 +274,18 @@ fn rms_of(roads: &[PlanRoad], values: &[f64]) -> Rms {
 
 const H: f64 = 1e-3;
 
+/// A training: its plan and sensor configuration.
+#[derive(Clone, Copy)]
+struct Job<'a> {
+    plan: &'a DaggerPlan,
+    sensing: Sensing,
+}
+
 /// The rms driver acceleration of the controller of `policy` (`None`: the teacher drives, a
 /// lesson must run) on `road`, after `drop` s.
-fn run(policy: Option<&Anfis>, road: &PlanRoad, plan: &DaggerPlan) -> Result<f64> {
-    let mut c = SeatController::new(controller_params(), policy.cloned())
+fn run(policy: Option<&Anfis>, road: &PlanRoad, job: &Job) -> Result<f64> {
+    let plan = job.plan;
+    let mut c = SeatController::new(job.sensing.controller_params(), policy.cloned())
         .map_err(|e| anyhow!("the mpc_anfis controller: {e}"))?;
     let acc = teacher::closed_loop(&mut c, &road.road, plan.duration, H).map_err(|e| {
         anyhow!(
@@ -247,10 +305,11 @@ fn lesson(
     mode: Mode,
     policy: Option<&Anfis>,
     road: &PlanRoad,
-    plan: &DaggerPlan,
+    job: &Job,
 ) -> Result<(f64, Vec<Sample>)> {
+    let plan = job.plan;
     let lesson = teacher::start(mode);
-    let rms = run(policy, road, plan)?;
+    let rms = run(policy, road, job)?;
     let mut samples = lesson.finish();
     let bump = bump_start(plan);
     samples.retain(|s| {
@@ -284,15 +343,17 @@ fn fit(samples: &[Sample], plan: &DaggerPlan) -> Result<(Anfis, f64)> {
     Ok((model, (e2 / samples.len() as f64).sqrt()))
 }
 
-/// Trains the policy by `plan` into `out` (`mpc_anfis.json`, its stamp and history).
-pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
+/// Trains the policy of `sensing` by `plan` into `out` (its model file, stamp and history).
+pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History> {
     plan.validate()?;
+    let job = Job { plan, sensing };
+    let name = SENSOR_MODES[sensing.mode];
     let start = Instant::now();
     let (training, held_out) = (roads(plan, &plan.seeds)?, roads(plan, &plan.held_out)?);
     let mut labels = Vec::new();
     let mut teacher = Vec::new();
     for r in &training {
-        let (rms, samples) = lesson(Mode::Drive, None, r, plan)?;
+        let (rms, samples) = lesson(Mode::Drive, None, r, &job)?;
         teacher.push(rms);
         labels.extend(samples);
     }
@@ -305,16 +366,16 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
         for r in &training {
             if last {
                 // No labels after the last fit: the policy alone.
-                rms.push(run(Some(&policy), r, plan)?);
+                rms.push(run(Some(&policy), r, &job)?);
             } else {
-                let (x, samples) = lesson(Mode::Label, Some(&policy), r, plan)?;
+                let (x, samples) = lesson(Mode::Label, Some(&policy), r, &job)?;
                 rms.push(x);
                 new.extend(samples);
             }
         }
         let driven = rms_of(&training, &rms);
         eprintln!(
-            "mpc_anfis round {round}: {} labels, imitation rmse {rmse:.2} N, rms driver acceleration {:.4} / {:.4} m/s2 random / shock (teacher {:.4} / {:.4})",
+            "mpc_anfis ({name}) round {round}: {} labels, imitation rmse {rmse:.2} N, rms driver acceleration {:.4} / {:.4} m/s2 random / shock (teacher {:.4} / {:.4})",
             labels.len(),
             driven.random,
             driven.shock,
@@ -335,8 +396,8 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
     }
     let (mut by_teacher, mut by_policy) = (Vec::new(), Vec::new());
     for r in &held_out {
-        by_teacher.push(lesson(Mode::Drive, None, r, plan)?.0);
-        by_policy.push(run(Some(&policy), r, plan)?);
+        by_teacher.push(lesson(Mode::Drive, None, r, &job)?.0);
+        by_policy.push(run(Some(&policy), r, &job)?);
     }
     let history = History {
         plan: plan.clone(),
@@ -347,30 +408,55 @@ pub fn train(plan: &DaggerPlan, out: &Path) -> Result<History> {
         seconds: start.elapsed().as_secs_f64(),
     };
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let model = out.join(MODEL_FILE);
+    let model = out.join(sensing.model_file());
     anfis::file::save(&model, &policy, None)
         .map_err(|e| anyhow!("saving {}: {e}", model.display()))?;
-    stamp::write_record(&model, producer(policy.content_hash(), plan.clone()))?;
+    stamp::write_record(
+        &model,
+        producer(sensing, policy.content_hash(), plan.clone()),
+    )?;
     let text = serde_json::to_string_pretty(&history)? + "\n";
-    std::fs::write(out.join(HISTORY_FILE), text)
-        .with_context(|| format!("writing {}", out.join(HISTORY_FILE).display()))?;
+    let file = out.join(sensing.history_file());
+    std::fs::write(&file, text).with_context(|| format!("writing {}", file.display()))?;
     Ok(history)
 }
 
-fn producer(model_hash: String, plan: DaggerPlan) -> Producer {
+fn producer(sensing: Sensing, model_hash: String, plan: DaggerPlan) -> Producer {
     Producer {
         model_format_version: anfis::file::VERSION,
         model_hash,
-        teacher: controller_params().in_use(),
+        sensors: SENSOR_MODES[sensing.mode].to_owned(),
+        teacher: sensing.controller_params().in_use(),
         plan,
     }
 }
 
-/// Refuses a policy whose stamp is missing, edited, or names another teacher or file format.
+/// Refuses a policy whose stamp is missing, edited, or names another teacher, sensor
+/// configuration or file format. The sensor configuration is the file name's; the filter's
+/// noise variances are the stamp's (a training's choice, recorded).
 pub fn check(model: &Path) -> Result<()> {
-    let retrain = "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis (or delete it, and the packer trains it with the small plan)";
-    stamp::check_record(model, retrain, |found: &Producer, hash| {
-        producer(hash, found.plan.clone())
+    let file = model.file_name().and_then(|f| f.to_str()).unwrap_or("");
+    let mode = POLICY_FILES
+        .iter()
+        .position(|f| *f == file)
+        .ok_or_else(|| {
+            anyhow!(
+                "{}: not a policy file of mpc_anfis ({})",
+                model.display(),
+                POLICY_FILES.join(", ")
+            )
+        })?;
+    let retrain = format!(
+        "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis --sensors {} (or delete it, and the packer trains it with the small plan)",
+        SENSOR_MODES[mode]
+    );
+    stamp::check_record(model, &retrain, |found: &Producer, hash| {
+        let sensing = Sensing {
+            mode,
+            r_a: found.teacher.kalman.r_a,
+            r_stroke: found.teacher.sensing.r_stroke,
+        };
+        producer(sensing, hash, found.plan.clone())
     })
 }
 
@@ -378,6 +464,10 @@ pub fn check(model: &Path) -> Result<()> {
 mod tests {
     use super::*;
     use seat_controller::{Measurements, SensingParams, Sensors};
+
+    fn ideal() -> Sensing {
+        Sensing::named("ideal").unwrap()
+    }
 
     /// Multi-sine measurements, with a non-finite stroke now and then (the held-estimate path).
     fn measured(k: usize) -> Measurements {
@@ -403,9 +493,9 @@ mod tests {
         let realistic = SensingParams {
             sensors: Sensors::Realistic,
             cab_accelerometer: true,
-            ..controller_params().sensing
+            ..ideal().controller_params().sensing
         };
-        for sensing in [controller_params().sensing, realistic] {
+        for sensing in [ideal().controller_params().sensing, realistic] {
             let p = |strategy| ControllerParams {
                 sensing,
                 ..ControllerParams::with(Preset::Tuned, strategy)
@@ -438,16 +528,16 @@ mod tests {
     fn a_lesson_ends_when_dropped() {
         {
             let _lesson = teacher::start(Mode::Drive);
-            assert!(SeatController::new(controller_params(), None).is_ok());
+            assert!(SeatController::new(ideal().controller_params(), None).is_ok());
         }
         // No lesson: the law needs its policy again.
-        assert!(SeatController::new(controller_params(), None).is_err());
+        assert!(SeatController::new(ideal().controller_params(), None).is_err());
     }
 
     #[test]
     fn a_quick_policy_drives_near_its_teacher_and_its_stamp_guards_it() {
         let dir = tempfile::tempdir().unwrap();
-        let h = train(&DaggerPlan::quick(), dir.path()).unwrap();
+        let h = train(&DaggerPlan::quick(), ideal(), dir.path()).unwrap();
         assert_eq!(h.rounds.len(), DaggerPlan::quick().rounds + 1);
         assert!(h.rounds.windows(2).all(|r| r[1].labels > r[0].labels));
         // On random roads a policy that had learnt little drives far from the teacher (sh_add
@@ -456,11 +546,23 @@ mod tests {
         let (p, t) = (h.held_out_policy, h.held_out_teacher);
         assert!(p.random <= 1.05 * t.random, "{p:?} against {t:?}");
         assert!(p.shock <= 1.20 * t.shock, "{p:?} against {t:?}");
-        let model = dir.path().join(MODEL_FILE);
+        let model = dir.path().join(ideal().model_file());
         check(&model).unwrap();
+        // Packed as another sensor configuration's policy: refused, naming the difference.
+        let realistic = Sensing::named("realistic").unwrap();
+        let copy = dir.path().join(realistic.model_file());
+        std::fs::copy(&model, &copy).unwrap();
+        std::fs::copy(stamp::path_of(&model), stamp::path_of(&copy)).unwrap();
+        let e = check(&copy).unwrap_err().to_string();
+        assert!(e.contains("sensors: stamped \"ideal\""), "{e}");
+        assert!(e.contains("--sensors realistic"), "{e}");
+        let e = check(&dir.path().join("mine.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a policy file"), "{e}");
         // Trained for another teacher (the MPC's weights retuned since): stale.
         let hash = anfis::file::load(&model).unwrap().hash;
-        let mut other = producer(hash, DaggerPlan::quick());
+        let mut other = producer(ideal(), hash, DaggerPlan::quick());
         other.teacher.mpc.q_stroke *= 2.0;
         stamp::write_record(&model, other).unwrap();
         let e = check(&model).unwrap_err().to_string();
@@ -476,13 +578,13 @@ mod tests {
     #[test]
     fn a_policy_of_other_inputs_is_refused() {
         let model = seat_controller_test_model(4);
-        let e = SeatController::new(controller_params(), Some(model)).unwrap_err();
+        let e = SeatController::new(ideal().controller_params(), Some(model)).unwrap_err();
         assert_eq!(
             e,
             seat_controller::ControllerError::PolicyInputs { found: 4 }
         );
-        let e = SeatController::new(controller_params(), None).unwrap_err();
-        assert!(e.to_string().contains("mpc_anfis.json"), "{e}");
+        let e = SeatController::new(ideal().controller_params(), None).unwrap_err();
+        assert!(e.to_string().contains("mpc_anfis_ideal.json"), "{e}");
     }
 
     fn seat_controller_test_model(inputs: usize) -> Anfis {

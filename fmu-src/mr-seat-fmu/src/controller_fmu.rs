@@ -13,7 +13,7 @@ use std::sync::LazyLock;
 
 use seat_controller::{
     Choice, ControllerParams, ControllerState, Kind, Measurements, Output, Param, Preset, ROWS,
-    STRATEGIES, SeatController, Strategy,
+    SENSOR_MODES, STRATEGIES, SeatController, Strategy,
 };
 
 use fmi2_slave::library::{keep, keep_slice, keep_str};
@@ -44,14 +44,17 @@ pub fn model_files() -> Vec<&'static str> {
     let mut files: Vec<&'static str> = Vec::new();
     let p = ControllerParams::start();
     for f in STRATEGIES {
-        let q = ControllerParams {
-            strategy: Strategy::ALL[f.code as usize],
-            ..p
-        };
-        if let Some(file) = (f.model_file)(&q)
-            && !files.contains(&file)
-        {
-            files.push(file);
+        for mode in 0..SENSOR_MODES.len() {
+            let q = ControllerParams {
+                strategy: Strategy::ALL[f.code as usize],
+                sensing: p.sensing.with_mode(mode),
+                ..p
+            };
+            if let Some(file) = (f.model_file)(&q)
+                && !files.contains(&file)
+            {
+                files.push(file);
+            }
         }
     }
     files
@@ -302,7 +305,7 @@ fn table() -> Table {
         vars.push(v);
     }
     let inverse = fmi2_slave::table::string("inverse_model")
-        .describe("ANFIS model of a strategy that reads one (an inverse; for mpc_anfis its policy): empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json, mpc_anfis.json in resources/); else a file name in resources/ or an absolute path")
+        .describe("ANFIS model of a strategy that reads one (an inverse; for mpc_anfis its policy): empty = the strategy's own (anfis.json, csa_anfis.json, icsa_anfis.json; mpc_anfis_ideal.json, mpc_anfis_realistic.json or mpc_anfis_realistic_cab_accelerometer.json by the sensors, in resources/); else a file name in resources/ or an absolute path")
         .fixed_parameter()
         .start_string("");
     let inverse_model = next[BaseType::String as usize] as usize;
@@ -694,6 +697,15 @@ mod tests {
             model_path(&p(Strategy::AdrcCsaAnfis), "", Some(res)).unwrap(),
             Some(res.join("csa_anfis.json"))
         );
+        // mpc_anfis reads the policy of its sensor configuration.
+        for (mode, file) in seat_controller::POLICY_FILES.iter().enumerate() {
+            let mut q = ControllerParams::with(Preset::Tuned, Strategy::MpcAnfis);
+            q.sensing = q.sensing.with_mode(mode);
+            assert_eq!(
+                model_path(&q.in_use(), "", Some(res)).unwrap(),
+                Some(res.join(file))
+            );
+        }
         assert_eq!(
             model_path(&p(Strategy::AdrcAnfis), "mine.json", Some(res)).unwrap(),
             Some(res.join("mine.json"))
@@ -714,7 +726,9 @@ mod tests {
                 "anfis.json",
                 "csa_anfis.json",
                 "icsa_anfis.json",
-                "mpc_anfis.json"
+                "mpc_anfis_ideal.json",
+                "mpc_anfis_realistic.json",
+                "mpc_anfis_realistic_cab_accelerometer.json"
             ]
         );
     }

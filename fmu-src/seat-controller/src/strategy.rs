@@ -130,7 +130,7 @@ strategies! {
     /// The MPC made explicit: an ANFIS policy of the estimated plant state.
     MpcAnfis = 11, "mpc_anfis", "MPC-ANFIS", ModelBased, laws::mpc::explicit::model_file,
         laws::mpc::explicit::build,
-        "Explicit MPC: an ANFIS policy (mpc_anfis.json) of the Kalman-estimated plant state, trained on the MPC's decisions at the states it visits (DAgger), giving the force's place in the damper's band, through the exact inverse";
+        "Explicit MPC: an ANFIS policy (mpc_anfis_<sensors>.json, one per sensor configuration) of the Kalman-estimated plant state, trained on the MPC's decisions at the states it visits (DAgger), giving the force's place in the damper's band, through the exact inverse";
 }
 
 impl Strategy {

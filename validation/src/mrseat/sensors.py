@@ -13,14 +13,21 @@ Stroke sensor (LVDT or magnetostrictive): white noise of 10 µm standard deviati
 is our assumption for a signal-conditioned output, not taken from a data sheet (an LVDT's
 resolution is set by its conditioner's noise); it is the one figure here still to be checked
 against a named part.
+
+``python -m mrseat.sensors --trainer-args`` prints the policy trainer's options for these
+sensors at the default communication step (``train mpc-anfis --sensors realistic ...``).
 """
 
 from __future__ import annotations
 
+import argparse
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from . import interface
 
 G = 9.80665  # m/s² per g
 ACCEL_NOISE_DENSITY = 75e-6 * G  # m/s²/√Hz, ADXL357 data sheet
@@ -80,3 +87,27 @@ def filter_variances(step: float) -> dict[str, float]:
         "r_a": ACCEL_NOISE_DENSITY**2 * 0.5 / step,
         "r_stroke": STROKE_NOISE**2,
     }
+
+
+def trainer_args(step: float = interface.DEFAULT_STEP) -> list[str]:
+    """The options of ``train mpc-anfis`` that tell a realistic policy's filter these sensors'
+    noise variances (`filter_variances`)."""
+    v = filter_variances(step)
+    return ["--r-a", repr(v["r_a"]), "--r-stroke", repr(v["r_stroke"])]
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m mrseat.sensors", description=__doc__)
+    p.add_argument(
+        "--trainer-args",
+        action="store_true",
+        required=True,
+        help="print the policy trainer's options for these sensors",
+    )
+    p.parse_args(argv)
+    print(" ".join(trainer_args()))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -3,15 +3,15 @@
 //! `export` puts into the controller FMU). Subcommands: `table2` runs the paper-scale Table 2
 //! protocol (its time estimate first), `combine` merges runs trained apart (`--only-run K`, the dask
 //! tasks of `python -m mrseat.table2_cluster`), `closed-loop` scores the models on the demands of an
-//! `adrc_exact` closed-loop run, `mpc-anfis` trains strategy mpc_anfis's policy (DAgger on the mpc
-//! law's decisions). Relative paths are taken from the workspace root.
+//! `adrc_exact` closed-loop run, `mpc-anfis` trains one of strategy mpc_anfis's policies (DAgger on
+//! the decisions of the mpc law of its sensor configuration). Relative paths are taken from the workspace root.
 
 use std::path::PathBuf;
 
 use anfis::Trainer;
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand, ValueEnum};
-use damper_inverse::explicit_mpc::{self, DaggerPlan};
+use damper_inverse::explicit_mpc::{self, DaggerPlan, Sensing};
 use damper_inverse::training::{self, Plan};
 use damper_inverse::{Budget, closed_loop};
 
@@ -93,12 +93,23 @@ enum Command {
         #[arg(long)]
         wall_seconds: f64,
     },
-    /// Strategy mpc_anfis's policy by DAgger on the tuned mpc law's decisions (ideal sensing,
-    /// class-D roads at 1 and 2 m/s, random and with a bump): `<out>/mpc_anfis.json`, its stamp
-    /// and history.
+    /// Strategy mpc_anfis's policy of one sensor configuration by DAgger on the decisions of
+    /// that configuration's tuned mpc law (class-D roads at 1 and 2 m/s, random and with a
+    /// bump): `<out>/mpc_anfis_<sensors>.json`, its stamp and history.
     MpcAnfis {
         #[arg(long, default_value = "models")]
         out: PathBuf,
+        /// The sensor configuration: ideal, realistic or realistic_cab_accelerometer.
+        #[arg(long, default_value = "ideal")]
+        sensors: String,
+        /// With realistic sensors, the accelerometers' noise variance the filter is told (the
+        /// FMU parameter r_a, m2/s4); default its start value.
+        #[arg(long)]
+        r_a: Option<f64>,
+        /// With realistic sensors, the stroke sensor's noise variance (r_stroke, m2); default its
+        /// start value.
+        #[arg(long)]
+        r_stroke: Option<f64>,
         /// A small plan (three training road seeds, 10 s roads, one round after the teacher's).
         #[arg(long)]
         quick: bool,
@@ -196,23 +207,35 @@ fn main() -> Result<()> {
             };
             run_plan(&plan(trainers, &cli.args)?, cli.args.out)
         }
-        Some(Command::MpcAnfis { out, quick }) => {
+        Some(Command::MpcAnfis {
+            out,
+            sensors,
+            r_a,
+            r_stroke,
+            quick,
+        }) => {
             let plan = if quick {
                 DaggerPlan::quick()
             } else {
                 DaggerPlan::default_budget()
             };
+            let mut sensing = Sensing::named(&sensors)?;
+            if sensing.mode == 0 && (r_a.is_some() || r_stroke.is_some()) {
+                bail!("--r-a and --r-stroke are for realistic sensors; --sensors is ideal");
+            }
+            sensing.r_a = r_a.unwrap_or(sensing.r_a);
+            sensing.r_stroke = r_stroke.unwrap_or(sensing.r_stroke);
             let out = absolute(out);
-            let h = explicit_mpc::train(&plan, &out)?;
+            let h = explicit_mpc::train(&plan, sensing, &out)?;
             let (p, t) = (h.held_out_policy, h.held_out_teacher);
             println!(
-                "mpc_anfis on the held-out roads: rms driver acceleration {:.4} / {:.4} m/s2 random / shock against the mpc teacher's {:.4} / {:.4} ({:.0} s); wrote {}",
+                "mpc_anfis ({sensors}) on the held-out roads: rms driver acceleration {:.4} / {:.4} m/s2 random / shock against the mpc teacher's {:.4} / {:.4} ({:.0} s); wrote {}",
                 p.random,
                 p.shock,
                 t.random,
                 t.shock,
                 h.seconds,
-                out.join(explicit_mpc::MODEL_FILE).display()
+                out.join(sensing.model_file()).display()
             );
             Ok(())
         }

@@ -179,6 +179,20 @@ impl SensingParams {
             (Sensors::Realistic, true) => 2,
         }
     }
+
+    /// These parameters with the sensors of configuration `mode` (an index of [`SENSOR_MODES`]).
+    pub fn with_mode(self, mode: usize) -> Self {
+        assert!(mode < SENSOR_MODES.len(), "no sensor configuration {mode}");
+        SensingParams {
+            sensors: if mode == 0 {
+                Sensors::Ideal
+            } else {
+                Sensors::Realistic
+            },
+            cab_accelerometer: mode == 2,
+            ..self
+        }
+    }
 }
 
 impl ControllerParams {

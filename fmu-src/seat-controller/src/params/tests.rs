@@ -43,6 +43,14 @@ fn paper_preset_is_the_paper() {
 }
 
 #[test]
+fn each_sensor_mode_is_its_index() {
+    for (k, p) in all_sensor_modes().iter().enumerate() {
+        assert_eq!(p.sensing.mode(), k);
+        assert_eq!(ControllerParams::start().sensing.with_mode(k), p.sensing);
+    }
+}
+
+#[test]
 fn start_values_are_valid_in_every_preset_and_sensor_mode() {
     for base in all_sensor_modes() {
         for preset in Preset::ALL {

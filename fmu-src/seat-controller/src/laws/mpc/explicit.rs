@@ -4,8 +4,9 @@
 //! lower bound, 1 the upper), which becomes a current by the rule of `mpc` with the exact inverse.
 //! The policy is trained offline on the MPC's own decisions at the states this law visits (DAgger:
 //! `damper-inverse`'s `train mpc-anfis`), so a sample costs one forward pass instead of two QP
-//! solves. A non-finite estimate or policy output
-//! falls back to `sh_add` on the same estimates.
+//! solves. Each sensor configuration has its own policy ([`policy_file`]), trained on the estimates
+//! of its own filter with its own tuned teacher. A non-finite estimate or policy output falls back
+//! to `sh_add` on the same estimates.
 
 use anfis::Anfis;
 
@@ -16,8 +17,18 @@ use crate::laws::adrc::Inverse;
 use crate::laws::on_off::OnOff;
 use crate::params::ControllerParams;
 
-/// The policy's file in the FMU's `resources/`.
-pub const MODEL_FILE: &str = "mpc_anfis.json";
+/// The policy's file in the FMU's `resources/` per sensor configuration, in the order of
+/// [`crate::SENSOR_MODES`].
+pub const POLICY_FILES: [&str; 3] = [
+    "mpc_anfis_ideal.json",
+    "mpc_anfis_realistic.json",
+    "mpc_anfis_realistic_cab_accelerometer.json",
+];
+
+/// The policy of the sensor configuration of `p`.
+pub fn policy_file(p: &ControllerParams) -> &'static str {
+    POLICY_FILES[p.sensing.mode()]
+}
 
 /// The policy's inputs: the plant state `s = (z_b − z_s, x, z_c − z_0, ż_b, ż_s, ż_c)`.
 pub const POLICY_INPUTS: usize = 6;
@@ -33,8 +44,8 @@ pub(crate) struct MpcAnfis {
     teacher: Option<Box<crate::teacher::Teacher>>,
 }
 
-pub(crate) fn model_file(_: &ControllerParams) -> Option<&'static str> {
-    Some(MODEL_FILE)
+pub(crate) fn model_file(p: &ControllerParams) -> Option<&'static str> {
+    Some(policy_file(p))
 }
 
 pub(crate) fn build(
@@ -50,7 +61,7 @@ pub(crate) fn build(
     if model.is_none() && !teacher_drives {
         return Err(ControllerError::MissingModel {
             strategy: p.strategy,
-            file: MODEL_FILE,
+            file: policy_file(p),
         });
     }
     Ok(Box::new(MpcAnfis {
