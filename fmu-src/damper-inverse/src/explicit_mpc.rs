@@ -6,7 +6,11 @@
 //! the estimated states; every later round lets the policy of the round before drive and the
 //! teacher label the states the policy visits; the policy is trained by the hybrid rule on all
 //! labels so far (an ANFIS of the 6 plant states whose output is the force's place in the
-//! damper's band, `seat_controller::policy_target`). Its closed-loop rms driver acceleration beside
+//! damper's band, `seat_controller::policy_target`); a policy that only drives the next round gets
+//! fewer epochs than the one kept (measured, ideal sensors, Table 4 roads, 5 seeds: 20 instead of
+//! 50 drove as well, 1 m/s shock 0.5126 against 0.5170 m/s², the others within 0.0002; the fits'
+//! work falls from 86 to 55 million label-epochs, the whole training to 130 CPU-s on the 2-core
+//! machine). Its closed-loop rms driver acceleration beside
 //! the teacher's is recorded per round and on held-out roads. The policy is trained on the MPC's
 //! decisions at causally estimated states only, never on the full optimum's currents (which
 //! depend on the future road). The closed loop measures without sensor noise: with the
@@ -111,9 +115,11 @@ pub struct DaggerPlan {
     pub every: usize,
     /// Rounds after the teacher's.
     pub rounds: usize,
-    /// Membership functions per input and hybrid epochs per round.
+    /// Membership functions per input; hybrid epochs of the last fit (the policy kept) and of
+    /// the fits before it (policies that only drive a round).
     pub mfs: usize,
     pub epochs: usize,
+    pub round_epochs: usize,
 }
 
 impl DaggerPlan {
@@ -130,6 +136,7 @@ impl DaggerPlan {
             rounds: 3,
             mfs: 2,
             epochs: 50,
+            round_epochs: 20,
         }
     }
 
@@ -141,6 +148,7 @@ impl DaggerPlan {
             duration: 10.0,
             rounds: 1,
             epochs: 10,
+            round_epochs: 10,
             ..Self::default_budget()
         }
     }
@@ -149,8 +157,8 @@ impl DaggerPlan {
         if self.speeds.is_empty() || self.seeds.is_empty() || self.held_out.is_empty() {
             bail!("the plan needs speeds, training seeds and held-out seeds");
         }
-        if self.every == 0 || self.mfs < 2 || self.epochs == 0 {
-            bail!("every and epochs must be at least 1, mfs at least 2");
+        if self.every == 0 || self.mfs < 2 || self.epochs == 0 || self.round_epochs == 0 {
+            bail!("every, epochs and round_epochs must be at least 1, mfs at least 2");
         }
         if !(self.drop >= 0.0 && self.duration > self.drop) {
             bail!(
@@ -319,7 +327,7 @@ fn lesson(
     Ok((rms, samples))
 }
 
-fn fit(samples: &[Sample], plan: &DaggerPlan) -> Result<(Anfis, f64)> {
+fn fit(samples: &[Sample], plan: &DaggerPlan, epochs: usize) -> Result<(Anfis, f64)> {
     let inputs = samples.iter().flat_map(|s| s.state).collect();
     let targets = samples
         .iter()
@@ -330,7 +338,7 @@ fn fit(samples: &[Sample], plan: &DaggerPlan) -> Result<(Anfis, f64)> {
     let structure = Structure::with_names(names, plan.mfs, "force".into())
         .map_err(|e| anyhow!("the policy's structure: {e}"))?;
     let config = HybridConfig {
-        epochs: plan.epochs,
+        epochs,
         ..HybridConfig::default()
     };
     let trained = train_hybrid(&data, &structure, &config)
@@ -358,7 +366,15 @@ pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History>
         labels.extend(samples);
     }
     let teacher = rms_of(&training, &teacher);
-    let (mut policy, mut rmse) = fit(&labels, plan)?;
+    // Fit k drives round k; the last (k = rounds) is the policy kept.
+    let epochs = |round: usize| {
+        if round == plan.rounds {
+            plan.epochs
+        } else {
+            plan.round_epochs
+        }
+    };
+    let (mut policy, mut rmse) = fit(&labels, plan, epochs(0))?;
     let mut rounds = Vec::new();
     for round in 0..=plan.rounds {
         let t = Instant::now();
@@ -392,7 +408,7 @@ pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History>
             break;
         }
         labels.extend(new);
-        (policy, rmse) = fit(&labels, plan)?;
+        (policy, rmse) = fit(&labels, plan, epochs(round + 1))?;
     }
     let (mut by_teacher, mut by_policy) = (Vec::new(), Vec::new());
     for r in &held_out {
