@@ -1,22 +1,21 @@
-//! The policies of strategy `mpc_anfis` (the MPC made explicit), one per sensor configuration, each
-//! trained by DAgger with the tuned `mpc` law of that configuration as the teacher
-//! (`seat_controller::teacher`), on the estimates of that configuration's filter. Round 0 lets the teacher drive
-//! the closed loop (plant, damper model, generated ISO 8608 class-D roads, each also with a bump
-//! in its middle: the shocks take the state far beyond a random road's) and keeps its force at
-//! the estimated states; every later round lets the policy of the round before drive and the
-//! teacher label the states the policy visits; the policy is trained by the hybrid rule on all
-//! labels so far (an ANFIS of the 6 plant states whose output is the force's place in the
-//! damper's band, `seat_controller::policy_target`); a policy that only drives the next round gets
-//! fewer epochs than the one kept (measured, ideal sensors, Table 4 roads, 5 seeds: 20 instead of
-//! 50 drove as well, 1 m/s shock 0.5126 against 0.5170 m/s², the others within 0.0002; the fits'
-//! work falls from 86 to 55 million label-epochs, the whole training to 130 CPU-s on the 2-core
-//! machine). Its closed-loop rms driver acceleration beside
-//! the teacher's is recorded per round and on held-out roads. The policy is trained on the MPC's
-//! decisions at causally estimated states only, never on the full optimum's currents (which
-//! depend on the future road). The closed loop measures without sensor noise: with the
-//! project's sensor noise in the training runs as well, the realistic policies drove the Table 4
-//! roads no better (mean rms driver acceleration on the 2 m/s shock road 0.6518 against 0.6528
-//! m/s² noise-free, over both realistic configurations; the two runs' spread is larger).
+//! The policies of strategy `mpc_anfis` (the MPC made explicit), one per sensor configuration,
+//! each trained by DAgger with that configuration's tuned `mpc` law as the teacher
+//! (`seat_controller::teacher`), on the estimates of that configuration's filter. Round 0 lets
+//! the teacher drive the closed loop (plant, damper model, generated ISO 8608 class-D roads, each
+//! also with a bump in its middle: the shocks take the state far beyond a random road's) and
+//! keeps its force at the estimated states; every later round lets the policy of the round before
+//! drive and the teacher label the states the policy visits; the policy is trained by the hybrid
+//! rule on all labels so far (an ANFIS of the 6 plant states whose output is the force's place in
+//! the damper's band, `seat_controller::policy_target`). A policy that only drives the next round
+//! gets fewer epochs than the one kept (measured, ideal sensors, Table 4 roads, 5 seeds × 60 s: 20
+//! instead of 50 drove as well, 1 m/s shock 0.5126 against 0.5170 m/s², the other roads within
+//! 0.0002; the fits' work falls from 86 to 55 million label-epochs, the whole training to 130
+//! CPU-s on the 2-core machine). Its closed-loop rms driver acceleration beside the teacher's is
+//! recorded per round and on held-out roads. The policy is trained on the MPC's decisions at
+//! causally estimated states only, never on the full optimum's currents (which depend on the
+//! future road). The closed loop measures without sensor noise: trained with the project's sensor
+//! noise, the realistic policies drove the Table 4 roads no better (2 m/s shock road: 0.6521 and
+//! 0.6514 m/s² without and with the cab accelerometer, against 0.6575 and 0.6480 noise-free).
 
 use std::path::Path;
 use std::time::Instant;
