@@ -12,11 +12,11 @@ use damper_inverse::training::{Plan, TRAINERS, execute, stem};
 use anfis::Trainer;
 use seat_controller::{POLICY_FILES, SENSOR_MODES};
 
-/// The resource files `names` from `models`, training every missing model with
-/// [`Plan::default_budget`] (a policy: [`DaggerPlan::quick`], its filter told the noise variances
-/// of the start values) first; a model whose
-/// stamp says it was produced for other damper parameters, data, teacher or file format is
-/// refused (`stamp::check`, `explicit_mpc::check`).
+/// The resource files `names` from `models`, training every missing model first: an inverse with
+/// [`Plan::default_budget`], a policy with [`DaggerPlan::quick`] and its filter told the start
+/// values' noise variances. A model whose stamp says it was produced for other damper parameters,
+/// data, teacher, sensor configuration or file format is refused (`stamp::check`,
+/// `explicit_mpc::check`).
 pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
     let missing: Vec<Trainer> = TRAINERS
         .into_iter()
@@ -45,11 +45,13 @@ pub fn resources(names: &[&str], models: &Path) -> Result<Vec<export::Entry>> {
     }
     for (policy, mode) in POLICY_FILES.iter().zip(SENSOR_MODES) {
         if names.contains(policy) && !models.join(policy).is_file() {
+            let sensing = Sensing::named(mode)?;
+            let (r_a, r_stroke) = sensing.variances();
             eprintln!(
-                "no trained {policy} in {}: training it with the small plan (`train mpc-anfis --sensors {mode}` trains the full one)",
+                "no trained {policy} in {}: training it with the small plan, its filter told r_a = {r_a}, r_stroke = {r_stroke} (the start values; `train mpc-anfis --sensors {mode}` trains the full one, validation/run for the simulated sensors)",
                 models.display()
             );
-            explicit_mpc::train(&DaggerPlan::quick(), Sensing::named(mode)?, models)?;
+            explicit_mpc::train(&DaggerPlan::quick(), sensing, models)?;
         }
     }
     names

@@ -3,6 +3,7 @@ neither sh_add (the observation layer's estimates) nor mpc (its own filter too) 
 without it, on a random and a shock road of a seed the presets were not tuned on. (A road step at
 the start once made the cab signal cost the MPC up to half its gain: docs/deviations.md.)"""
 
+import json
 import zipfile
 
 import pytest
@@ -26,16 +27,22 @@ def test_the_cab_accelerometer_costs_nothing(controller_dist, strategy, shock):
     assert rms[MODES[1]] <= ALLOWED * rms[MODES[0]], rms
 
 
-def test_the_realistic_policies_are_trained_for_the_simulated_sensors(controller_dist):
-    """`validation/run` tells mpc_anfis's realistic policies' trainer (`--r-a`, `--r-stroke`) the
+def test_the_trainer_is_told_a_noisy_scenarios_variances_and_each_policy_records_its_own(
+    controller_dist,
+):
+    """`validation/run` gives mpc_anfis's realistic policies' trainer (`--r-a`, `--r-stroke`) the
     variances a noisy scenario tells the controller; the packed FMU has a policy per sensor
-    configuration."""
+    configuration, each recording the variances its filter was told (the FMU warns when an
+    instance's differ)."""
     fmu = controller_dist / "SeatController.fmu"
     cat = catalogue.read_catalogue(fmu)
     args = sensors.trainer_args()
     given = {args[0]: float(args[1]), args[2]: float(args[3])}
     told = catalogue.told(cat, True)
     assert given == {"--r-a": told["r_a"], "--r-stroke": told["r_stroke"]}
-    names = zipfile.ZipFile(fmu).namelist()
-    for mode in ("ideal", "realistic", "realistic_cab_accelerometer"):
-        assert f"resources/mpc_anfis_{mode}.json" in names, names
+    with zipfile.ZipFile(fmu) as z:
+        for mode in ("ideal", "realistic", "realistic_cab_accelerometer"):
+            policy = json.loads(z.read(f"resources/mpc_anfis_{mode}.json"))
+            recorded = policy["training"]["metrics"]
+            assert set(recorded) >= {"r_a", "r_stroke"}, (mode, recorded)
+            assert recorded["r_a"] >= 0 and recorded["r_stroke"] > 0, (mode, recorded)

@@ -47,7 +47,7 @@ fn controller_with(
     c.set_integer(&[vr(import, "strategy")], &[strategy])
         .unwrap();
     for &(n, v) in reals {
-        if n == "mpc_max_iterations" || n == "preset" {
+        if ["mpc_max_iterations", "preset", "sensors"].contains(&n) {
             c.set_integer(&[vr(import, n)], &[v as i32]).unwrap();
         } else {
             c.set_real(&[vr(import, n)], &[v]).unwrap();
@@ -209,6 +209,34 @@ fn mpc_fault(name: &str, setting: (&str, f64), cause: &str) {
     assert!(
         warnings[0].contains("samples so far"),
         "{name}: {warnings:?}"
+    );
+}
+
+#[test]
+fn a_policy_trained_for_other_filter_variances_is_a_warning_that_names_them() {
+    capture_logs();
+    let import = import("SeatController");
+    let code = |n: &str| STRATEGIES.iter().find(|f| f.name == n).unwrap().code;
+    let realistic = [("sensors", 1.0), ("r_a", 1.234e-3)];
+    let _c = controller_with(&import, "trained-for", code("mpc_anfis"), &realistic);
+    let warned: Vec<String> = messages("trained-for")
+        .into_iter()
+        .filter(|m| m.contains("was trained for"))
+        .collect();
+    assert_eq!(warned.len(), 1, "{:?}", messages("trained-for"));
+    assert!(
+        warned[0].contains("mpc_anfis_realistic.json")
+            && warned[0].contains("(this instance: 0.001234)"),
+        "{warned:?}"
+    );
+    // Another strategy reads no policy: nothing to say.
+    let _c = controller_with(&import, "no-policy", code("sh_add"), &realistic);
+    assert!(
+        !messages("no-policy")
+            .iter()
+            .any(|m| m.contains("was trained for")),
+        "{:?}",
+        messages("no-policy")
     );
 }
 

@@ -14,32 +14,33 @@
 //! recorded per round and on held-out roads. The policy is trained on the MPC's decisions at
 //! causally estimated states only, never on the full optimum's currents (which depend on the
 //! future road). The closed loop measures without sensor noise: trained with the project's sensor
-//! noise, the realistic policies drove the Table 4 roads no better (2 m/s shock road: 0.6521 and
-//! 0.6514 m/s² without and with the cab accelerometer, against 0.6575 and 0.6480 noise-free).
+//! noise, the realistic policies gained nothing beyond the spread of two trainings (2 m/s shock
+//! road: 0.6521 and 0.6514 m/s² without and with the cab accelerometer, against 0.6575 and 0.6480
+//! noise-free; 1 m/s shock road 0.5108 and 0.5122 against 0.5133 and 0.5107).
 
 use std::path::Path;
 use std::time::Instant;
 
-use anfis::{Anfis, Dataset, HybridConfig, Structure, train_hybrid};
+use anfis::{Anfis, Dataset, HybridConfig, Structure, TrainingMetadata, train_hybrid};
 use anyhow::{Context, Result, anyhow, bail};
 use seat_cab::{Bump, Road, RoadSpec};
 use seat_controller::teacher::{self, Mode, Sample};
 use seat_controller::{
     ControllerParams, POLICY_FILES, POLICY_INPUTS, Preset, SENSOR_MODES, SeatController, Strategy,
-    in_band, policy_target,
+    TRAINED_FOR, in_band, policy_target, row,
 };
 use serde::{Deserialize, Serialize};
 
 use crate::stamp;
 
-/// The sensor configuration a policy is trained for: an index of `SENSOR_MODES`, and for the
-/// realistic ones the noise variances its filter is told (the FMU parameters `r_a` and
-/// `r_stroke`; the start values when not given).
+/// The sensor configuration a policy is trained for: an index of `SENSOR_MODES`, and the noise
+/// variances its filter is told (the FMU parameters `r_a` and `r_stroke`; the start values unless
+/// [`Sensing::with_variances`] gives others, which only a realistic configuration takes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensing {
-    pub mode: usize,
-    pub r_a: f64,
-    pub r_stroke: f64,
+    mode: usize,
+    r_a: f64,
+    r_stroke: f64,
 }
 
 impl Sensing {
@@ -54,12 +55,45 @@ impl Sensing {
                     SENSOR_MODES.join(", ")
                 )
             })?;
+        Ok(Self::of_mode(mode))
+    }
+
+    fn of_mode(mode: usize) -> Sensing {
         let start = ControllerParams::start();
-        Ok(Sensing {
+        Sensing {
             mode,
             r_a: start.kalman.r_a,
             r_stroke: start.sensing.r_stroke,
+        }
+    }
+
+    /// A realistic configuration whose filter is told the accelerometers' noise variance `r_a`
+    /// \[m²/s⁴\] (≥ 0) and the stroke sensor's `r_stroke` \[m²\] (> 0).
+    pub fn with_variances(self, r_a: f64, r_stroke: f64) -> Result<Sensing> {
+        if self.mode == 0 {
+            bail!("the ideal policy's filter keeps the start values of r_a and r_stroke");
+        }
+        if !(r_a.is_finite() && r_a >= 0.0) {
+            bail!("r_a must be a finite variance >= 0 (m2/s4), got {r_a}");
+        }
+        if !(r_stroke.is_finite() && r_stroke > 0.0) {
+            bail!("r_stroke must be a finite variance > 0 (m2), got {r_stroke}");
+        }
+        Ok(Sensing {
+            r_a,
+            r_stroke,
+            ..self
         })
+    }
+
+    /// The configuration's name (of `SENSOR_MODES`).
+    pub fn name(self) -> &'static str {
+        SENSOR_MODES[self.mode]
+    }
+
+    /// The noise variances its filter is told: `(r_a, r_stroke)`.
+    pub fn variances(self) -> (f64, f64) {
+        (self.r_a, self.r_stroke)
     }
 
     /// The policy's file (the controller FMU's resource).
@@ -114,10 +148,11 @@ pub struct DaggerPlan {
     pub every: usize,
     /// Rounds after the teacher's.
     pub rounds: usize,
-    /// Membership functions per input; hybrid epochs of the last fit (the policy kept) and of
-    /// the fits before it (policies that only drive a round).
+    /// Membership functions per input.
     pub mfs: usize,
+    /// Hybrid epochs of the last fit (the policy kept).
     pub epochs: usize,
+    /// Hybrid epochs of the fits before it (policies that only drive the next round).
     pub round_epochs: usize,
 }
 
@@ -206,6 +241,10 @@ pub struct Round {
 /// The history file's content.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct History {
+    /// The sensor configuration and the noise variances its filter was told.
+    pub sensors: String,
+    pub r_a: f64,
+    pub r_stroke: f64,
     pub plan: DaggerPlan,
     /// The teacher driving the training roads.
     pub teacher: Rms,
@@ -326,7 +365,12 @@ fn lesson(
     Ok((rms, samples))
 }
 
-fn fit(samples: &[Sample], plan: &DaggerPlan, epochs: usize) -> Result<(Anfis, f64)> {
+/// The policy fitted to `samples`, its rms imitation error \[N\] and the fit's metadata.
+fn fit(
+    samples: &[Sample],
+    plan: &DaggerPlan,
+    epochs: usize,
+) -> Result<(Anfis, f64, TrainingMetadata)> {
     let inputs = samples.iter().flat_map(|s| s.state).collect();
     let targets = samples
         .iter()
@@ -347,14 +391,14 @@ fn fit(samples: &[Sample], plan: &DaggerPlan, epochs: usize) -> Result<(Anfis, f
         .iter()
         .map(|s| (in_band(model.eval(&s.state), s.band.0, s.band.1) - s.force).powi(2))
         .sum();
-    Ok((model, (e2 / samples.len() as f64).sqrt()))
+    Ok((model, (e2 / samples.len() as f64).sqrt(), trained.metadata))
 }
 
 /// Trains the policy of `sensing` by `plan` into `out` (its model file, stamp and history).
 pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History> {
     plan.validate()?;
     let job = Job { plan, sensing };
-    let name = SENSOR_MODES[sensing.mode];
+    let name = sensing.name();
     let start = Instant::now();
     let (training, held_out) = (roads(plan, &plan.seeds)?, roads(plan, &plan.held_out)?);
     let mut labels = Vec::new();
@@ -373,7 +417,7 @@ pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History>
             plan.round_epochs
         }
     };
-    let (mut policy, mut rmse) = fit(&labels, plan, epochs(0))?;
+    let (mut policy, mut rmse, mut fitted) = fit(&labels, plan, epochs(0))?;
     let mut rounds = Vec::new();
     for round in 0..=plan.rounds {
         let t = Instant::now();
@@ -407,7 +451,7 @@ pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History>
             break;
         }
         labels.extend(new);
-        (policy, rmse) = fit(&labels, plan, epochs(round + 1))?;
+        (policy, rmse, fitted) = fit(&labels, plan, epochs(round + 1))?;
     }
     let (mut by_teacher, mut by_policy) = (Vec::new(), Vec::new());
     for r in &held_out {
@@ -415,6 +459,9 @@ pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History>
         by_policy.push(run(Some(&policy), r, &job)?);
     }
     let history = History {
+        sensors: sensing.name().to_owned(),
+        r_a: sensing.r_a,
+        r_stroke: sensing.r_stroke,
         plan: plan.clone(),
         teacher,
         rounds,
@@ -424,7 +471,13 @@ pub fn train(plan: &DaggerPlan, sensing: Sensing, out: &Path) -> Result<History>
     };
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let model = out.join(sensing.model_file());
-    anfis::file::save(&model, &policy, None)
+    // The parameters the policy is trained for, in its file (the FMU compares them with its own).
+    let p = sensing.controller_params();
+    for name in TRAINED_FOR {
+        let r = row(name).ok_or_else(|| anyhow!("no controller parameter {name}"))?;
+        fitted.metrics.insert(name.to_owned(), (r.get)(&p));
+    }
+    anfis::file::save(&model, &policy, Some(&fitted))
         .map_err(|e| anyhow!("saving {}: {e}", model.display()))?;
     stamp::write_record(
         &model,
@@ -440,7 +493,7 @@ fn producer(sensing: Sensing, model_hash: String, plan: DaggerPlan) -> Producer 
     Producer {
         model_format_version: anfis::file::VERSION,
         model_hash,
-        sensors: SENSOR_MODES[sensing.mode].to_owned(),
+        sensors: sensing.name().to_owned(),
         teacher: sensing.controller_params().in_use(),
         plan,
     }
@@ -461,15 +514,20 @@ pub fn check(model: &Path) -> Result<()> {
                 POLICY_FILES.join(", ")
             )
         })?;
+    let how = if mode == 0 {
+        String::new()
+    } else {
+        " --r-a A --r-stroke X (validation/run gives the simulated sensors': python -m mrseat.sensors --trainer-args)".to_owned()
+    };
     let retrain = format!(
-        "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis --sensors {} (or delete it, and the packer trains it with the small plan)",
+        "retrain it: cargo run --release -p damper-inverse --bin train -- mpc-anfis --sensors {}{how} (or delete it, and the packer trains it with the small plan and the start values' variances)",
         SENSOR_MODES[mode]
     );
     stamp::check_record(model, &retrain, |found: &Producer, hash| {
         let sensing = Sensing {
-            mode,
             r_a: found.teacher.kalman.r_a,
             r_stroke: found.teacher.sensing.r_stroke,
+            ..Sensing::of_mode(mode)
         };
         producer(sensing, hash, found.plan.clone())
     })

@@ -3,7 +3,8 @@
 //! the `anfis` crate. Neither the damper nor the ANFIS crate knows of the other; this crate joins
 //! them. The `train` binary trains the models, runs the Table 2 protocol and scores models on a
 //! closed loop's demands; `stamp` records what produced a model file, for the packer to check.
-//! `explicit_mpc` trains strategy `mpc_anfis`'s policy on the `mpc` law's decisions (DAgger).
+//! `explicit_mpc` trains strategy `mpc_anfis`'s policies, one per sensor configuration, on the
+//! `mpc` law's decisions (DAgger).
 
 pub mod baselines;
 pub mod closed_loop;

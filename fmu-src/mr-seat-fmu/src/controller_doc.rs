@@ -49,6 +49,30 @@ need active power maps to the force at 0 A). Its output is <code>force_command</
             strategy: seat_controller::Strategy::ALL[f.code as usize],
             ..start
         };
+        // The model file; one per sensor configuration where it depends on it.
+        let per_mode: Vec<Option<&str>> = (0..SENSOR_MODES.len())
+            .map(|k| {
+                (f.model_file)(&ControllerParams {
+                    sensing: p.sensing.with_mode(k),
+                    ..p
+                })
+            })
+            .collect();
+        let file = |m: &str| format!("<code>resources/{m}</code>");
+        let files = if per_mode.iter().all(|m| *m == per_mode[0]) {
+            per_mode[0].map_or("&mdash;".to_owned(), file)
+        } else {
+            per_mode
+                .iter()
+                .zip(SENSOR_MODES)
+                .map(|(m, mode)| {
+                    m.map_or(format!("&mdash; ({mode})"), |m| {
+                        format!("{} ({mode})", file(m))
+                    })
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         h.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             f.name,
@@ -56,7 +80,7 @@ need active power maps to the force at 0 A). Its output is <code>force_command</
             escape(f.label),
             f.family.name(),
             escape(f.description),
-            (f.model_file)(&p).map_or("&mdash;".to_owned(), |m| format!("<code>resources/{m}</code>"))
+            files
         ));
     }
     h.push_str("</table>\n<h3>What the defaults do</h3>\n");

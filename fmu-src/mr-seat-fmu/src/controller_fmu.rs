@@ -11,9 +11,10 @@
 use std::path::{Path, PathBuf};
 use std::sync::LazyLock;
 
+use anfis::TrainingMetadata;
 use seat_controller::{
     Choice, ControllerParams, ControllerState, Kind, Measurements, Output, Param, Preset, ROWS,
-    SENSOR_MODES, STRATEGIES, SeatController, Strategy,
+    SENSOR_MODES, STRATEGIES, SeatController, Strategy, TRAINED_FOR,
 };
 
 use fmi2_slave::library::{keep, keep_slice, keep_str};
@@ -329,7 +330,7 @@ fn table() -> Table {
         info: ModelInfo {
             identifier: "SeatController",
             description: "Semi-active MR seat controller: ADRC (Kalman-filtered LESO + PD) with a saturation-aware limiter and ANFIS or exact inverse, the semi-active anchor laws (skyhook, ADD, mixed skyhook-ADD, clipped-optimal LQR), ideal or realistic sensors, paper and tuned presets; every comparison strategy in one FMU",
-            version: "1.2.0",
+            version: "1.3.0",
             variables: keep_slice(vars),
             units: &UNITS,
             default_experiment: DefaultExperiment {
@@ -440,26 +441,34 @@ impl ControllerFmu {
         }
     }
 
-    fn build(v: &Values, resources: Option<&Path>) -> Result<SeatController, ConfigError> {
+    /// The controller of the parameters `v`, and what the model it read says about the values it
+    /// was trained for where they differ from these ([`trained_for_other`]).
+    fn build(
+        v: &Values,
+        resources: Option<&Path>,
+    ) -> Result<(SeatController, Option<String>), ConfigError> {
         let p = written(v)?;
         let in_use = p.in_use();
-        let inverse = match model_path(&in_use, inverse_model(v), resources)? {
-            Some(path) => Some(
-                anfis::file::load_expecting(&path, in_use.strategy.model_inputs())
+        let (inverse, note) = match model_path(&in_use, inverse_model(v), resources)? {
+            Some(path) => {
+                let loaded = anfis::file::load_expecting(&path, in_use.strategy.model_inputs())
                     .map_err(|e| {
                         ConfigError::variable("inverse_model", format!("{}: {e}", path.display()))
-                    })?
-                    .model,
-            ),
-            None => None,
+                    })?;
+                let note = trained_for_other(&in_use, loaded.training.as_ref())
+                    .map(|d| format!("{} was trained for {d}", path.display()));
+                (Some(loaded.model), note)
+            }
+            None => (None, None),
         };
-        SeatController::new(p, inverse).map_err(|e| match e {
+        let controller = SeatController::new(p, inverse).map_err(|e| match e {
             seat_controller::ControllerError::Params(e) => match e.variable() {
                 Some(name) => ConfigError::variable(name, e.to_string()),
                 None => ConfigError::general(e.to_string()),
             },
             e => ConfigError::general(e.to_string()),
-        })
+        })?;
+        Ok((controller, note))
     }
 
     /// The outputs of a step.
@@ -506,6 +515,25 @@ impl ControllerFmu {
     }
 }
 
+/// For `mpc_anfis`, the parameters of [`TRAINED_FOR`] whose value in `p` differs from the one its
+/// policy's file records (`r_a = <trained> (this instance: <p's>), ...`); `None` when they agree,
+/// for another strategy, or for a file that records none.
+fn trained_for_other(p: &ControllerParams, training: Option<&TrainingMetadata>) -> Option<String> {
+    if p.strategy != Strategy::MpcAnfis {
+        return None;
+    }
+    let metrics = &training?.metrics;
+    let differs: Vec<String> = TRAINED_FOR
+        .iter()
+        .filter_map(|&name| {
+            let trained = *metrics.get(name)?;
+            let now = (seat_controller::row(name)?.get)(p);
+            (trained != now).then(|| format!("{name} = {trained} (this instance: {now})"))
+        })
+        .collect();
+    (!differs.is_empty()).then(|| differs.join(", "))
+}
+
 /// An FMU state: the controller's, and whether it was the placeholder's (saved before
 /// initialisation), so that restoring it rebuilds the right controller.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
@@ -547,7 +575,14 @@ impl Model for ControllerFmu {
         _: &Experiment,
         log: &mut dyn Log,
     ) -> Result<(), ConfigError> {
-        self.controller = Self::build(v, self.resources.as_deref())?;
+        let (controller, note) = Self::build(v, self.resources.as_deref())?;
+        self.controller = controller;
+        if let Some(note) = note {
+            log.warning(&format!(
+                "strategy {}: {note}; it runs as it is (set those values, or train a policy for yours: train mpc-anfis)",
+                self.controller.strategy().facts().name
+            ));
+        }
         let written = written(v)?;
         self.built_from = Some((written, inverse_model(v).to_owned()));
         self.pending = None;
@@ -647,7 +682,7 @@ impl Model for ControllerFmu {
         if self.built_from != now {
             self.controller = match now {
                 None => placeholder()?,
-                Some(_) => Self::build(v, self.resources.as_deref())?,
+                Some(_) => Self::build(v, self.resources.as_deref())?.0,
             };
             self.built_from = now;
         }
@@ -687,6 +722,42 @@ mod tests {
             let var = TABLE.info.find(&format!("{}_in_use", s.row.name)).unwrap();
             assert_eq!(var.causality, fmi2_slave::Causality::CalculatedParameter);
         }
+    }
+
+    #[test]
+    fn a_policy_trained_for_other_filter_variances_is_named() {
+        let mut p = ControllerParams::with(Preset::Tuned, Strategy::MpcAnfis);
+        p.sensing = p.sensing.with_mode(1);
+        let p = p.in_use();
+        let meta = |r_a: f64| anfis::TrainingMetadata {
+            trainer: anfis::Trainer::Hybrid,
+            seed: 0,
+            population: 1,
+            iterations: 1,
+            iterations_run: 1,
+            evaluations: 1,
+            samples: 1,
+            train_rmse: 0.0,
+            stop: anfis::StopReason::Budget,
+            metrics: [
+                ("r_a".to_owned(), r_a),
+                ("r_stroke".to_owned(), p.sensing.r_stroke),
+            ]
+            .into_iter()
+            .collect(),
+        };
+        let note = trained_for_other(&p, Some(&meta(2.5e-4))).unwrap();
+        assert_eq!(
+            note,
+            format!("r_a = 0.00025 (this instance: {})", p.kalman.r_a)
+        );
+        assert_eq!(trained_for_other(&p, Some(&meta(p.kalman.r_a))), None);
+        assert_eq!(trained_for_other(&p, None), None);
+        let other = ControllerParams {
+            strategy: Strategy::AdrcIcsaAnfis,
+            ..p
+        };
+        assert_eq!(trained_for_other(&other, Some(&meta(2.5e-4))), None);
     }
 
     #[test]

@@ -58,7 +58,7 @@ pub const INVERSE_INPUTS: usize = 4;
 pub use choice::{Choice, Item};
 pub use error::{ControllerError, StateError, StepError, Warning};
 pub use laws::mpc::explicit::{
-    POLICY_FILES, POLICY_INPUTS, in_band, policy_file, target as policy_target,
+    POLICY_FILES, POLICY_INPUTS, TRAINED_FOR, in_band, policy_file, target as policy_target,
 };
 pub use params::{
     ControllerParams, DEFAULT_STRATEGY, KalmanParams, Kind, LqrParams, Paper, Param, ParamError,

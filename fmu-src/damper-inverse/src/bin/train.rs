@@ -4,12 +4,13 @@
 //! protocol (its time estimate first), `combine` merges runs trained apart (`--only-run K`, the dask
 //! tasks of `python -m mrseat.table2_cluster`), `closed-loop` scores the models on the demands of an
 //! `adrc_exact` closed-loop run, `mpc-anfis` trains one of strategy mpc_anfis's policies (DAgger on
-//! the decisions of the mpc law of its sensor configuration). Relative paths are taken from the workspace root.
+//! the decisions of the mpc law of its sensor configuration). Relative paths are taken from the
+//! workspace root.
 
 use std::path::PathBuf;
 
 use anfis::Trainer;
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::{Parser, Subcommand, ValueEnum};
 use damper_inverse::explicit_mpc::{self, DaggerPlan, Sensing};
 use damper_inverse::training::{self, Plan};
@@ -103,11 +104,12 @@ enum Command {
         #[arg(long, default_value = "ideal")]
         sensors: String,
         /// With realistic sensors, the accelerometers' noise variance the filter is told (the
-        /// FMU parameter r_a, m2/s4); default its start value.
+        /// FMU parameter r_a, m2/s4, >= 0); default its start value. The ideal policy keeps the
+        /// start values.
         #[arg(long)]
         r_a: Option<f64>,
-        /// With realistic sensors, the stroke sensor's noise variance (r_stroke, m2); default its
-        /// start value.
+        /// With realistic sensors, the stroke sensor's noise variance (r_stroke, m2, > 0); default
+        /// its start value.
         #[arg(long)]
         r_stroke: Option<f64>,
         /// A small plan (three training road seeds, 10 s roads, one round after the teacher's).
@@ -220,11 +222,12 @@ fn main() -> Result<()> {
                 DaggerPlan::default_budget()
             };
             let mut sensing = Sensing::named(&sensors)?;
-            if sensing.mode == 0 && (r_a.is_some() || r_stroke.is_some()) {
-                bail!("--r-a and --r-stroke are for realistic sensors; --sensors is ideal");
+            if r_a.is_some() || r_stroke.is_some() {
+                let (a, x) = sensing.variances();
+                sensing = sensing
+                    .with_variances(r_a.unwrap_or(a), r_stroke.unwrap_or(x))
+                    .context("--r-a / --r-stroke")?;
             }
-            sensing.r_a = r_a.unwrap_or(sensing.r_a);
-            sensing.r_stroke = r_stroke.unwrap_or(sensing.r_stroke);
             let out = absolute(out);
             let h = explicit_mpc::train(&plan, sensing, &out)?;
             let (p, t) = (h.held_out_policy, h.held_out_teacher);

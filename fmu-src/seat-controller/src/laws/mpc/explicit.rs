@@ -25,6 +25,10 @@ pub const POLICY_FILES: [&str; 3] = [
     "mpc_anfis_realistic_cab_accelerometer.json",
 ];
 
+/// The parameters whose values a policy was trained for, recorded under these names in its file's
+/// training metrics: the noise variances its filter was told (the FMU warns when they differ).
+pub const TRAINED_FOR: [&str; 2] = ["r_a", "r_stroke"];
+
 /// The policy of the sensor configuration of `p`.
 pub fn policy_file(p: &ControllerParams) -> &'static str {
     POLICY_FILES[p.sensing.mode()]
