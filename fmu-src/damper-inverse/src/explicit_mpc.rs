@@ -46,15 +46,12 @@ pub struct Sensing {
 impl Sensing {
     /// Configuration `name` (one of `SENSOR_MODES`) with the start values' noise variances.
     pub fn named(name: &str) -> Result<Sensing> {
-        let mode = SENSOR_MODES
-            .iter()
-            .position(|m| *m == name)
-            .ok_or_else(|| {
-                anyhow!(
-                    "no sensor configuration {name:?} (known: {})",
-                    SENSOR_MODES.join(", ")
-                )
-            })?;
+        let mode = index_of(&SENSOR_MODES, name).ok_or_else(|| {
+            anyhow!(
+                "no sensor configuration {name:?} (known: {})",
+                SENSOR_MODES.join(", ")
+            )
+        })?;
         Ok(Self::of_mode(mode))
     }
 
@@ -499,21 +496,23 @@ fn producer(sensing: Sensing, model_hash: String, plan: DaggerPlan) -> Producer 
     }
 }
 
+/// The sensor configuration whose entry of `list` (`SENSOR_MODES`, `POLICY_FILES`) is `name`.
+fn index_of(list: &[&str; 3], name: &str) -> Option<usize> {
+    list.iter().position(|x| *x == name)
+}
+
 /// Refuses a policy whose stamp is missing, edited, or names another teacher, sensor
 /// configuration or file format. The sensor configuration is the file name's; the filter's
 /// noise variances are the stamp's (a training's choice, recorded).
 pub fn check(model: &Path) -> Result<()> {
     let file = model.file_name().and_then(|f| f.to_str()).unwrap_or("");
-    let mode = POLICY_FILES
-        .iter()
-        .position(|f| *f == file)
-        .ok_or_else(|| {
-            anyhow!(
-                "{}: not a policy file of mpc_anfis ({})",
-                model.display(),
-                POLICY_FILES.join(", ")
-            )
-        })?;
+    let mode = index_of(&POLICY_FILES, file).ok_or_else(|| {
+        anyhow!(
+            "{}: not a policy file of mpc_anfis ({})",
+            model.display(),
+            POLICY_FILES.join(", ")
+        )
+    })?;
     let how = if mode == 0 {
         String::new()
     } else {
