@@ -50,14 +50,7 @@ need active power maps to the force at 0 A). Its output is <code>force_command</
             ..start
         };
         // The model file; one per sensor configuration where it depends on it.
-        let per_mode: Vec<Option<&str>> = (0..SENSOR_MODES.len())
-            .map(|k| {
-                (f.model_file)(&ControllerParams {
-                    sensing: p.sensing.with_mode(k),
-                    ..p
-                })
-            })
-            .collect();
+        let per_mode = f.model_file_per_mode(&p);
         let file = |m: &str| format!("<code>resources/{m}</code>");
         let files = if per_mode.iter().all(|m| *m == per_mode[0]) {
             per_mode[0].map_or("&mdash;".to_owned(), file)

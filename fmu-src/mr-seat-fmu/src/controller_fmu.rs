@@ -14,7 +14,7 @@ use std::sync::LazyLock;
 use anfis::TrainingMetadata;
 use seat_controller::{
     Choice, ControllerParams, ControllerState, Kind, Measurements, Output, Param, Preset, ROWS,
-    SENSOR_MODES, STRATEGIES, SeatController, Strategy, TRAINED_FOR,
+    STRATEGIES, SeatController, Strategy, TRAINED_FOR,
 };
 
 use fmi2_slave::library::{keep, keep_slice, keep_str};
@@ -45,15 +45,12 @@ pub fn model_files() -> Vec<&'static str> {
     let mut files: Vec<&'static str> = Vec::new();
     let p = ControllerParams::start();
     for f in STRATEGIES {
-        for mode in 0..SENSOR_MODES.len() {
-            let q = ControllerParams {
-                strategy: Strategy::ALL[f.code as usize],
-                sensing: p.sensing.with_mode(mode),
-                ..p
-            };
-            if let Some(file) = (f.model_file)(&q)
-                && !files.contains(&file)
-            {
+        let q = ControllerParams {
+            strategy: Strategy::ALL[f.code as usize],
+            ..p
+        };
+        for file in f.model_file_per_mode(&q).into_iter().flatten() {
+            if !files.contains(&file) {
                 files.push(file);
             }
         }

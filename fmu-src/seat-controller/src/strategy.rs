@@ -54,6 +54,19 @@ pub struct Facts {
     pub(crate) build: Build,
 }
 
+impl Facts {
+    /// The file [`Facts::model_file`] names for each sensor configuration (in the order of
+    /// [`crate::SENSOR_MODES`]), `p`'s other parameters kept.
+    pub fn model_file_per_mode(&self, p: &ControllerParams) -> [Option<&'static str>; 3] {
+        std::array::from_fn(|mode| {
+            (self.model_file)(&ControllerParams {
+                sensing: p.sensing.with_mode(mode),
+                ..*p
+            })
+        })
+    }
+}
+
 macro_rules! strategies {
     ($($(#[$doc:meta])* $variant:ident = $code:literal, $name:literal, $label:literal, $family:ident,
         $model:expr, $build:expr, $description:literal;)+) => {
