@@ -1,5 +1,6 @@
 //! The system allocator as the global allocator, counting the allocations of each thread; shared by
-//! `tests/no_alloc.rs` and `examples/qp_solvers.rs` (included into both with `#[path]`).
+//! the allocation tests of `mr-damper` and `seat-controller` and by `seat-controller`'s
+//! `examples/qp_solvers.rs` (each includes it with `#[path]`).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -1,30 +1,10 @@
 //! `MrDamper::step` and `force` do not allocate (the FMU calls them every communication step).
 
 use mr_damper::{DamperParams, MrDamper, SolverSettings};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// The system allocator, counting allocations made by the current thread.
-struct Counting;
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `alloc` above, i.e. from the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "../support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations;
 
 #[test]
 fn step_and_force_do_not_allocate() {
@@ -34,7 +14,7 @@ fn step_and_force_do_not_allocate() {
             ..DamperParams::PAPER
         };
         let mut d = MrDamper::new(params, SolverSettings::default()).unwrap();
-        let before = ALLOCATIONS.with(Cell::get);
+        let before = allocations();
         let mut sum = 0.0;
         for k in 0..2000 {
             let t = k as f64 * 1e-3;
@@ -51,6 +31,6 @@ fn step_and_force_do_not_allocate() {
             assert!(d.step(f64::NAN, v, i, h).is_err());
         }
         assert!(sum.is_finite());
-        assert_eq!(ALLOCATIONS.with(Cell::get), before, "tau = {tau}");
+        assert_eq!(allocations(), before, "tau = {tau}");
     }
 }

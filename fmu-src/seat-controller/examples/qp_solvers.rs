@@ -29,7 +29,7 @@ use std::error::Error;
 use std::hint::black_box;
 use std::time::Instant;
 
-#[path = "../support/counting_alloc.rs"]
+#[path = "../../mr-damper/support/counting_alloc.rs"]
 mod counting_alloc;
 use counting_alloc::allocations;
 

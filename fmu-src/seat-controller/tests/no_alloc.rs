@@ -7,7 +7,7 @@ use seat_controller::{
     Strategy,
 };
 
-#[path = "../support/counting_alloc.rs"]
+#[path = "../../mr-damper/support/counting_alloc.rs"]
 mod counting_alloc;
 use counting_alloc::allocations;
 
